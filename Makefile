@@ -47,7 +47,7 @@ venv: deps $(VENV)/.ready
 build: venv
 	cmake -S . -B $(BUILD_DIR) -G Ninja -DCMAKE_BUILD_TYPE=$(BUILD_TYPE) \
 	  -DHYBRIDTRAV_BUILD_TESTS=ON -DHYBRIDTRAV_BUILD_PYTHON=ON -DHYBRIDTRAV_BUILD_BENCHMARKS=ON \
-	  -DHYBRIDTRAV_PYTHON_INPLACE=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
+	  -DHYBRIDTRAV_PYTHON_INPLACE=ON -DHYBRIDTRAV_WARNINGS_AS_ERRORS=ON -DPython_EXECUTABLE=$(abspath $(PY)) \
 	  -DCMAKE_INSTALL_PREFIX=$(abspath $(BUILD_DIR))/install
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
@@ -60,6 +60,8 @@ test-consumer: build
 	cmake -S examples/cpp_consumer -B $(BUILD_DIR)/consumer -G Ninja \
 	  -DCMAKE_PREFIX_PATH=$(abspath $(BUILD_DIR))/install
 	cmake --build $(BUILD_DIR)/consumer
+	@! grep -qE '^(PCL|OpenCV|VTK)_DIR' $(BUILD_DIR)/consumer/CMakeCache.txt || \
+	  { echo "the C++ consumer looked up PCL/OpenCV/VTK: the installed package leaks them"; exit 1; }
 	$(BUILD_DIR)/consumer/cpp_consumer
 
 test-python: build

@@ -15,6 +15,7 @@ __version__ = "0.1.0"
 # public name -> module that defines it
 _LAZY_EXPORTS: dict[str, str] = {
     "GridMap": "hybridtrav._core",
+    "rectangle_footprint": "hybridtrav._core",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]

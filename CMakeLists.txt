@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.18)
+project(hybridtrav VERSION 0.1.0 DESCRIPTION "Hybrid terrain traversability cost maps" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Python bindings are on when scikit-build-core drives the build (pip install .), off otherwise.
+if(DEFINED SKBUILD_PROJECT_NAME)
+  set(_python_default ON)
+else()
+  set(_python_default OFF)
+endif()
+option(HYBRIDTRAV_BUILD_PYTHON "Build the pybind11 module hybridtrav._core" ${_python_default})
+option(HYBRIDTRAV_PYTHON_INPLACE "Place the built module in python/hybridtrav (development)" OFF)
+option(HYBRIDTRAV_BUILD_TESTS "Build the gtest suites (run with ctest)" OFF)
+option(HYBRIDTRAV_BUILD_BENCHMARKS "Build the C++ benchmarks" OFF)
+set(HYBRIDTRAV_SANITIZER "" CACHE STRING "Sanitizer build: '', 'address' (ASan+UBSan) or 'thread'")
+option(BUILD_SHARED_LIBS "Build the core as a shared library (the installable C++ package)" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(CompilerOptions)
+include(GNUInstallDirs)
+include(${CMAKE_CURRENT_SOURCE_DIR}/third_party/dependencies.cmake)
+
+add_subdirectory(cpp/hybridtrav)
+if(HYBRIDTRAV_BUILD_PYTHON)
+  add_subdirectory(cpp/bindings)
+endif()
+if(HYBRIDTRAV_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests/cpp)
+endif()
+if(HYBRIDTRAV_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks/cpp)
+endif()
+
+# The C++ package (headers, library, CMake config) is installed only outside the wheel build:
+# the wheel holds the Python package and module alone (component "python").
+if(NOT DEFINED SKBUILD_PROJECT_NAME)
+  include(InstallPackage)
+endif()

@@ -1,0 +1,9 @@
+#pragma once
+// One function per bound concept; module.cpp calls them all. Each lives in its own bind_*.cpp.
+#include <pybind11/pybind11.h>
+
+namespace hybridtrav::bindings {
+
+void bind_grid_map(pybind11::module_& m);
+
+}  // namespace hybridtrav::bindings

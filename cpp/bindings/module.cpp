@@ -1,0 +1,8 @@
+// hybridtrav._core: the compiled core. Kept thin: argument checking and conversion only; the
+// behaviour lives in the C++ library.
+#include "bindings.hpp"
+
+PYBIND11_MODULE(_core, m) {
+    m.doc() = "hybridtrav compiled core (C++): grid maps, elevation mapping, geometry, projection";
+    hybridtrav::bindings::bind_grid_map(m);
+}
