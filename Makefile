@@ -14,7 +14,7 @@ APT_PACKAGES  := build-essential cmake ninja-build pkg-config python3-dev python
                  libeigen3-dev libpcl-dev libopencv-dev libgtest-dev pybind11-dev
 DEMO_OUT      ?= out/demo
 
-.PHONY: help deps venv build test test-cpp test-python test-consumer test-package bench demo clean
+.PHONY: help deps venv build test test-cpp test-sanitizers test-python test-consumer test-package bench demo clean
 
 help:
 	@echo "make demo   - set up everything and run the main job (outputs in $(DEMO_OUT))"
@@ -54,6 +54,18 @@ build: venv
 test-cpp: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)
 
+# The C++ tests again under AddressSanitizer + UndefinedBehaviorSanitizer, and the concurrency tests
+# (label "concurrency") under ThreadSanitizer; separate build folders, no Python module.
+SANITIZER_CMAKE := -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHYBRIDTRAV_BUILD_TESTS=ON -DHYBRIDTRAV_BUILD_PYTHON=OFF
+test-sanitizers: deps
+	cmake -S . -B build/asan $(SANITIZER_CMAKE) -DHYBRIDTRAV_SANITIZER=address
+	cmake --build build/asan -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  ctest --test-dir build/asan --output-on-failure -j $(JOBS)
+	cmake -S . -B build/tsan $(SANITIZER_CMAKE) -DHYBRIDTRAV_SANITIZER=thread
+	cmake --build build/tsan -j $(JOBS)
+	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build/tsan --output-on-failure -L concurrency --no-tests=ignore
+
 # The installed C++ package, consumed by a separate CMake project that knows only find_package.
 test-consumer: build
 	cmake --install $(BUILD_DIR) > /dev/null
@@ -71,7 +83,7 @@ test-python: build
 test-package: venv
 	tools/check_package.sh $(PYTHON_SYSTEM) $(TORCH_VERSION)
 
-test: test-cpp test-consumer test-python test-package
+test: test-cpp test-consumer test-python test-sanitizers test-package
 
 bench: build
 	$(PY) benchmarks/run.py --build-dir $(BUILD_DIR) --results benchmarks/RESULTS.md
