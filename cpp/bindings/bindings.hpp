@@ -5,5 +5,7 @@
 namespace hybridtrav::bindings {
 
 void bind_grid_map(pybind11::module_& m);
+void bind_camera(pybind11::module_& m);
+void bind_semantic_projector(pybind11::module_& m);
 
 }  // namespace hybridtrav::bindings

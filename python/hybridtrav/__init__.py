@@ -16,6 +16,9 @@ __version__ = "0.1.0"
 _LAZY_EXPORTS: dict[str, str] = {
     "GridMap": "hybridtrav._core",
     "rectangle_footprint": "hybridtrav._core",
+    "PinholeCamera": "hybridtrav._core",
+    "SemanticProjector": "hybridtrav.semantic_projector",
+    "fuse_costs": "hybridtrav.fusion",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]
