@@ -152,7 +152,7 @@ TEST(SemanticProjector, FlatGroundAtGrazingAnglesIsNotSelfOccluded) {
     K << 468, 0, 319.5, 0, 468, 199.5, 0, 0, 1;
     const PinholeCamera camera(K, 640, 400);
     Eigen::Isometry3d T = looking_along_x(1.8);
-    T.linear() = Eigen::AngleAxisd(-10.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix() * T.linear();
+    T.linear() = Eigen::AngleAxisd(10.0 * M_PI / 180.0, Eigen::Vector3d::UnitX()).toRotationMatrix() * T.linear();
     T.translation() = -T.linear() * Eigen::Vector3d(0, 0, 1.8);
     std::vector<std::uint8_t> mask(640 * 400, kGrass);
     SemanticProjector projector(camera, costs(), no_update());
