@@ -58,6 +58,15 @@ int main() {
     ProjectionStats stats;
     const double full = bench::median_ms(100, [&] { stats = projector.update(map, mask.data(), 640, 400, T); });
 
+    Distortion plumb_bob;  // the RELLIS-3D notebook's coefficients
+    plumb_bob.k1 = -0.134313;
+    plumb_bob.k2 = -0.025905;
+    plumb_bob.p1 = 0.002181;
+    plumb_bob.p2 = 0.00084;
+    GridMap map3 = rolling_terrain();
+    SemanticProjector distorted(PinholeCamera(K, 1920, 1200, plumb_bob).scaled(640, 400), costs, no_update);
+    const double with_distortion = bench::median_ms(100, [&] { distorted.update(map3, mask.data(), 640, 400, T); });
+
     SemanticProjectorConfig no_occlusion;
     no_occlusion.occlusion = false;
     GridMap map2 = rolling_terrain();
@@ -87,6 +96,7 @@ int main() {
                               std::to_string(stats.in_view) + " cells in view, " + std::to_string(stats.occluded) +
                               " occluded; single thread, median of 100";
     bench::row("projection + occlusion + lookup + class fusion", full, "ms", "<= 3 ms", setup);
+    bench::row("same with plumb-bob distortion (RELLIS-3D notebook coefficients)", with_distortion, "ms", "<= 3 ms", setup);
     bench::row("same without the occlusion test (the paper's method + fusion)", without, "ms", "", setup);
     bench::row("lower bound: project every cell centre, read one pixel", lower, "ms", "", setup);
     return 0;
