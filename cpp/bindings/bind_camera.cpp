@@ -110,10 +110,12 @@ void bind_camera(py::module_& m) {
         }, "(k1, k2, p1, p2, k3) as a float64 array.")
         .def_property_readonly("max_radius_squared", &PinholeCamera::max_radius_squared,
                                "Largest (x/z)^2 + (y/z)^2 at which the distortion is one-to-one (inf if never folds).")
-        .def("project", [](const PinholeCamera& c, const py::array& points) {
-            if (points.dtype().is(py::dtype::of<float>())) {
-                return project_points<float>(c, points);
-            }
+        .def("project", [](const PinholeCamera& c, const py::object& object) {
+            // Sequences (lists) become float64 arrays; arrays must already be float32 or float64.
+            const py::array points = py::isinstance<py::array>(object)
+                                         ? py::reinterpret_borrow<py::array>(object)
+                                         : py::array(as_double_array(object, "points_camera", {-1, 3}));
+            if (points.dtype().is(py::dtype::of<float>())) return project_points<float>(c, points);
             if (points.dtype().is(py::dtype::of<double>())) return project_points<double>(c, points);
             throw py::type_error("points_camera must have dtype float32 or float64, got " + std::string(py::str(points.dtype())));
         }, py::arg("points_camera"),

@@ -37,6 +37,8 @@ def test_float32_points_and_behind_the_camera():
     assert np.isnan(uv[1]).all()
     np.testing.assert_allclose(uv[2], [5320.0, 240.0])  # projectable, outside the image
     np.testing.assert_array_equal(valid, [True, False, False])
+    uv_list, valid_list = camera.project([[1.0, 0.5, 5.0]])  # sequences are taken as float64
+    np.testing.assert_allclose(uv_list, [[420.0, 280.0]])
 
 
 def test_scaled_to_the_segmentation_input():
