@@ -227,3 +227,20 @@ TEST(SemanticProjector, SkyNeverUpdatesACell) {
     EXPECT_EQ(stats.no_update + stats.occluded, stats.in_view);
     EXPECT_TRUE(std::isnan(cell(map, "semantic_class", 3, 0)));
 }
+
+TEST(DepthBuffer, SplatCoversPixelCentresInsideTheRectangleAndClips) {
+    DepthBuffer buffer(4, 3);
+    buffer.clear();
+    // Pixel centres u = 1, 2 and v = 0, 1 lie inside [0.6, 2.4] x [-0.3, 1.2]; pixel (3, 2) always.
+    buffer.splat(0.6, 2.4, -0.3, 1.2, 5.0f, 2 * 4 + 3);
+    const float inf = DepthBuffer::kEmpty;
+    const std::vector<float> expected = {inf, 5, 5, inf, inf, 5, 5, inf, inf, inf, inf, 5};
+    EXPECT_EQ(buffer.data(), expected);
+    buffer.splat(-100, 100, -100, 100, 7.0f, 0);  // far away rectangle clipped to the image; keeps the minimum
+    EXPECT_FLOAT_EQ(buffer.at(1), 5.0f);
+    EXPECT_FLOAT_EQ(buffer.at(0), 7.0f);
+    EXPECT_FLOAT_EQ(buffer.at(11), 5.0f);
+    buffer.splat(1.0, 0.0, 1.0, 0.0, 1.0f, 6);  // empty rectangle: only its own pixel
+    EXPECT_FLOAT_EQ(buffer.at(6), 1.0f);
+    EXPECT_FLOAT_EQ(buffer.at(5), 5.0f);
+}
