@@ -102,6 +102,10 @@ class TransformBuffer:
             raise ValueError(f"frame {child!r} is published both as static and as timed")
         edge.add(float(transform.stamp), np.asarray(transform.matrix, dtype=np.float64))
 
+    def root_of(self, frame: str) -> str:
+        """The top-most ancestor of `frame` (the frame itself when it has no parent)."""
+        return self._chain(frame)[-1]
+
     def _chain(self, frame: str) -> list[str]:
         chain = [frame]
         while chain[-1] in self._edges:
