@@ -48,8 +48,21 @@ def open_bag(path: str | os.PathLike[str]) -> Iterator[Any]:
         raise ValueError(f"cannot read bag {path}: {error}") from error
     try:
         yield reader
+    except _damage_errors() as error:  # a damaged chunk or message found while reading
+        raise ValueError(f"cannot read bag {path}: {error}") from error
     finally:
         reader.close()
+
+
+def _damage_errors() -> tuple[type[BaseException], ...]:
+    import struct
+
+    from rosbags.highlevel import AnyReaderError
+    from rosbags.rosbag1 import ReaderError as Ros1ReaderError
+    from rosbags.rosbag2 import ReaderError as Ros2ReaderError
+
+    return (AnyReaderError, Ros1ReaderError, Ros2ReaderError, struct.error, EOFError, OverflowError,
+            UnicodeDecodeError, IndexError)
 
 
 def describe_topics(topics: dict[str, str]) -> str:
