@@ -16,6 +16,8 @@ __version__ = "0.1.0"
 _LAZY_EXPORTS: dict[str, str] = {
     "GridMap": "hybridtrav._core",
     "rectangle_footprint": "hybridtrav._core",
+    "Frame": "hybridtrav.frame",
+    "CameraCalibration": "hybridtrav.frame",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]

@@ -34,7 +34,9 @@ def check_rigid_transform(matrix: np.ndarray, name: str) -> np.ndarray:
         or not np.allclose(rotation @ rotation.T, np.eye(3), atol=_RIGID_TOLERANCE)
         or np.linalg.det(rotation) < 0.0
     ):
-        raise ValueError(f"{name} must be a rigid transform (rotation + translation), got {array.tolist()}")
+        raise ValueError(
+            f"{name} must be a rigid transform (rotation + translation), got {array.tolist()}"
+        )
     return np.ascontiguousarray(array)
 
 
@@ -71,20 +73,30 @@ class CameraCalibration:
     def __post_init__(self) -> None:
         K = np.asarray(self.K, dtype=np.float64)
         if K.shape != (3, 3) or not np.isfinite(K).all():
-            raise ValueError(f"CameraCalibration.K must be a finite 3x3 matrix, got shape {K.shape}")
+            raise ValueError(
+                f"CameraCalibration.K must be a finite 3x3 matrix, got shape {K.shape}"
+            )
         if K[0, 0] <= 0 or K[1, 1] <= 0 or not np.allclose(K[2], [0.0, 0.0, 1.0]):
-            raise ValueError(f"CameraCalibration.K must have fx, fy > 0 and last row (0, 0, 1), got {K.tolist()}")
+            raise ValueError(
+                f"CameraCalibration.K must have fx, fy > 0 and last row (0, 0, 1), got {K.tolist()}"
+            )
         distortion = np.asarray(self.distortion, dtype=np.float64).reshape(-1)
         if distortion.shape != (5,) or not np.isfinite(distortion).all():
-            raise ValueError(f"CameraCalibration.distortion must be 5 finite numbers, got {distortion.shape}")
+            raise ValueError(
+                f"CameraCalibration.distortion must be 5 finite numbers, got {distortion.shape}"
+            )
         for field in ("width", "height"):
             value = getattr(self, field)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value <= 0:
-                raise ValueError(f"CameraCalibration.{field} must be a positive integer, got {value!r}")
+                raise ValueError(
+                    f"CameraCalibration.{field} must be a positive integer, got {value!r}"
+                )
             setattr(self, field, int(value))
         self.K = np.ascontiguousarray(K)
         self.distortion = np.ascontiguousarray(distortion)
-        self.T_camera_lidar = check_rigid_transform(self.T_camera_lidar, "CameraCalibration.T_camera_lidar")
+        self.T_camera_lidar = check_rigid_transform(
+            self.T_camera_lidar, "CameraCalibration.T_camera_lidar"
+        )
 
 
 @dataclass
@@ -120,7 +132,9 @@ class Frame:
         if self.points is not None:
             points = self.points
             if not isinstance(points, np.ndarray) or points.dtype != np.float32:
-                raise TypeError(f"Frame.points must be a float32 numpy array, got {_describe(points)}")
+                raise TypeError(
+                    f"Frame.points must be a float32 numpy array, got {_describe(points)}"
+                )
             if points.ndim != 2 or points.shape[1] != 3:
                 raise ValueError(f"Frame.points must have shape (N, 3), got {points.shape}")
             self.points = np.ascontiguousarray(points)
@@ -134,7 +148,9 @@ class Frame:
         if self.pose_covariance is not None:
             self.pose_covariance = check_covariance(self.pose_covariance, "Frame.pose_covariance")
         if self.camera is not None and not isinstance(self.camera, CameraCalibration):
-            raise TypeError(f"Frame.camera must be a CameraCalibration, got {type(self.camera).__name__}")
+            raise TypeError(
+                f"Frame.camera must be a CameraCalibration, got {type(self.camera).__name__}"
+            )
         if self.camera is not None and self.image is not None:
             if self.image.shape[:2] != (self.camera.height, self.camera.width):
                 raise ValueError(
@@ -144,11 +160,15 @@ class Frame:
         if self.labels is not None:
             labels = self.labels
             if not isinstance(labels, np.ndarray) or not np.issubdtype(labels.dtype, np.integer):
-                raise TypeError(f"Frame.labels must be an integer numpy array, got {_describe(labels)}")
+                raise TypeError(
+                    f"Frame.labels must be an integer numpy array, got {_describe(labels)}"
+                )
             if labels.ndim != 2:
                 raise ValueError(f"Frame.labels must have shape (H, W), got {labels.shape}")
             if self.image is not None and labels.shape != self.image.shape[:2]:
-                raise ValueError(f"Frame.labels has shape {labels.shape} but the image is {self.image.shape[:2]}")
+                raise ValueError(
+                    f"Frame.labels has shape {labels.shape} but the image is {self.image.shape[:2]}"
+                )
         if isinstance(self.index, bool) or not isinstance(self.index, (int, np.integer)):
             raise TypeError(f"Frame.index must be an integer, got {self.index!r}")
         self.index = int(self.index)

@@ -4,21 +4,30 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hybridtrav.frame import CameraCalibration, Frame
 
 K = np.array([[500.0, 0.0, 32.0], [0.0, 500.0, 24.0], [0.0, 0.0, 1.0]])
 
 
 def camera(width=64, height=48) -> CameraCalibration:
-    return CameraCalibration(K=K, distortion=np.zeros(5), width=width, height=height, T_camera_lidar=np.eye(4))
+    return CameraCalibration(
+        K=K, distortion=np.zeros(5), width=width, height=height, T_camera_lidar=np.eye(4)
+    )
 
 
 def test_a_full_frame_is_kept_as_given():
     points = np.ones((4, 3), np.float32)
     image = np.zeros((48, 64, 3), np.uint8)
-    frame = Frame(T_map_lidar=np.eye(4, dtype=np.float32), stamp=3, points=points, image=image,
-                  pose_covariance=np.eye(6) * 0.01, camera=camera(), labels=np.zeros((48, 64), np.uint8), index=7)
+    frame = Frame(
+        T_map_lidar=np.eye(4, dtype=np.float32),
+        stamp=3,
+        points=points,
+        image=image,
+        pose_covariance=np.eye(6) * 0.01,
+        camera=camera(),
+        labels=np.zeros((48, 64), np.uint8),
+        index=7,
+    )
     assert frame.T_map_lidar.dtype == np.float64 and frame.stamp == 3.0 and frame.index == 7
     assert frame.points is points  # already float32 C-contiguous: no copy
 
@@ -39,9 +48,17 @@ def test_pose_only_frame_is_allowed():
         (dict(stamp=float("nan")), ValueError, "stamp"),
         (dict(pose_covariance=-np.eye(6)), ValueError, "positive semi-definite"),
         (dict(pose_covariance=np.eye(3)), ValueError, "6x6"),
-        (dict(image=np.zeros((40, 64, 3), np.uint8), camera=camera()), ValueError, "64x40 but the camera"),
+        (
+            dict(image=np.zeros((40, 64, 3), np.uint8), camera=camera()),
+            ValueError,
+            "64x40 but the camera",
+        ),
         (dict(labels=np.zeros((48, 64), np.float32)), TypeError, "integer"),
-        (dict(image=np.zeros((48, 64, 3), np.uint8), labels=np.zeros((4, 4), np.uint8)), ValueError, "labels"),
+        (
+            dict(image=np.zeros((48, 64, 3), np.uint8), labels=np.zeros((4, 4), np.uint8)),
+            ValueError,
+            "labels",
+        ),
     ],
 )
 def test_bad_fields_are_refused(changes, error, message):
@@ -53,8 +70,13 @@ def test_bad_fields_are_refused(changes, error, message):
 
 def test_bad_calibration_is_refused():
     with pytest.raises(ValueError, match="fx, fy > 0"):
-        CameraCalibration(K=np.zeros((3, 3)) + np.diag([0, 0, 1.0]), distortion=np.zeros(5), width=4, height=3,
-                          T_camera_lidar=np.eye(4))
+        CameraCalibration(
+            K=np.zeros((3, 3)) + np.diag([0, 0, 1.0]),
+            distortion=np.zeros(5),
+            width=4,
+            height=3,
+            T_camera_lidar=np.eye(4),
+        )
     with pytest.raises(ValueError, match="5 finite numbers"):
         CameraCalibration(K=K, distortion=np.zeros(4), width=4, height=3, T_camera_lidar=np.eye(4))
     with pytest.raises(ValueError, match="width must be a positive integer"):

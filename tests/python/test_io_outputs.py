@@ -8,7 +8,6 @@ import cv2
 import numpy as np
 import pytest
 import yaml
-
 from hybridtrav import GridMap
 from hybridtrav.io import atomic
 from hybridtrav.io.atomic import atomic_output, atomic_write
@@ -60,6 +59,7 @@ def test_unusable_output_folders_are_named(tmp_path, monkeypatch):
     with pytest.raises(NotADirectoryError, match="is not a folder"):
         with atomic_write(tmp_path / "file" / "x.txt"):
             pass
+
     # As root a chmod'ed folder stays writable, so make the OS refuse the temporary folder instead.
     def refuse(*args, **kwargs):
         raise PermissionError(13, "Permission denied")
@@ -75,19 +75,32 @@ def test_nav2_trinary_pixels_and_yaml(tmp_path):
     assert image_path.name == "map.pgm"
     document = yaml.safe_load(yaml_path.read_text())
     x00, y00 = cost_grid().position_of(0, 0)
-    assert document == {"image": "map.pgm", "mode": "trinary", "resolution": 0.5, "origin": [x00 - 0.25, y00 - 0.25, 0.0],
-                        "negate": 0, "occupied_thresh": 0.65, "free_thresh": 0.196}
+    assert document == {
+        "image": "map.pgm",
+        "mode": "trinary",
+        "resolution": 0.5,
+        "origin": [x00 - 0.25, y00 - 0.25, 0.0],
+        "negate": 0,
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+    }
     pixels = cv2.imread(str(image_path), cv2.IMREAD_UNCHANGED)
     # Image row 0 is the top of the map (grid row 2); free <= 19, occupied >= 65, else 205.
-    np.testing.assert_array_equal(pixels, [[0, 0, 0, 205], [205, 205, 205, 0], [254, 254, 254, 205]])
+    np.testing.assert_array_equal(
+        pixels, [[0, 0, 0, 205], [205, 205, 205, 0], [254, 254, 254, 205]]
+    )
     loaded = read_nav2_map(yaml_path)
-    np.testing.assert_array_equal(loaded.occupancy, [[0, 0, 0, -1], [-1, -1, -1, 100], [100, 100, 100, -1]])
+    np.testing.assert_array_equal(
+        loaded.occupancy, [[0, 0, 0, -1], [-1, -1, -1, 100], [100, 100, 100, -1]]
+    )
     assert loaded.resolution == 0.5 and loaded.origin == (x00 - 0.25, y00 - 0.25, 0.0)
 
 
 @pytest.mark.parametrize("negate", [False, True])
 def test_nav2_scale_mode_is_exact_for_every_value(tmp_path, negate):
-    grid = GridMap(length=(10.1, 1.0), resolution=0.1, center=(0.0, 0.0))  # 101 columns: every value 0..100
+    grid = GridMap(
+        length=(10.1, 1.0), resolution=0.1, center=(0.0, 0.0)
+    )  # 101 columns: every value 0..100
     grid.add_layer("fused_cost")
     cost = np.tile(np.arange(101, dtype=np.float32) / 100, (10, 1))
     cost[3, 7] = np.nan
@@ -109,7 +122,9 @@ def test_nav2_refusals_and_earlier_map_intact(tmp_path, monkeypatch):
     before = (yaml_path.read_bytes(), image_path.read_bytes())
     grid["fused_cost"] = 0.0
 
-    def fail(*args, **kwargs):  # the YAML dump fails after the image was written to its temporary file
+    def fail(
+        *args, **kwargs
+    ):  # the YAML dump fails after the image was written to its temporary file
         raise OSError("disk full")
 
     monkeypatch.setattr(yaml, "safe_dump", fail)
@@ -130,11 +145,20 @@ def test_npz_roundtrip_is_exact(tmp_path):
     loaded = load_grid_npz(tmp_path / "g.npz")
     assert (loaded.frame_id, loaded.stamp) == ("odom", 12.25)
     back = loaded.grid
-    assert back.layers == grid.layers and back.origin_index == grid.origin_index and back.center == grid.center
+    assert (
+        back.layers == grid.layers
+        and back.origin_index == grid.origin_index
+        and back.center == grid.center
+    )
     for name in grid.layers:
         np.testing.assert_array_equal(back[name], grid[name])
-    with np.load(tmp_path / "g.npz", allow_pickle=False) as archive:  # plain arrays, readable without hybridtrav
-        assert archive["layers"].shape == (2, 3, 4) and list(archive["layer_names"]) == ["fused_cost", "elevation"]
+    with np.load(
+        tmp_path / "g.npz", allow_pickle=False
+    ) as archive:  # plain arrays, readable without hybridtrav
+        assert archive["layers"].shape == (2, 3, 4) and list(archive["layer_names"]) == [
+            "fused_cost",
+            "elevation",
+        ]
 
 
 def test_npz_bad_files_are_refused(tmp_path):

@@ -12,7 +12,6 @@ pytest.importorskip("rosbags")
 from hybridtrav import GridMap  # noqa: E402
 from hybridtrav.io import ros_messages as rm  # noqa: E402
 from hybridtrav.io.ros_types import factory_for  # noqa: E402
-
 from test_io_ros_sensors import roundtrip  # noqa: E402
 
 
@@ -32,7 +31,9 @@ def numbered_grid() -> GridMap:
 def test_cost_to_occupancy_values():
     cost = np.array([np.nan, 0.0, 0.004, 0.006, 0.37, 0.994, 0.996, 1.0, 1.5], np.float32)
     np.testing.assert_array_equal(rm.cost_to_occupancy(cost), [-1, 0, 1, 1, 37, 99, 99, 100, 100])
-    np.testing.assert_array_equal(rm.occupancy_to_cost(np.array([0, 37, 100], np.int8)), np.float32([0.0, 0.37, 1.0]))
+    np.testing.assert_array_equal(
+        rm.occupancy_to_cost(np.array([0, 37, 100], np.int8)), np.float32([0.0, 0.37, 1.0])
+    )
     assert np.isnan(rm.occupancy_to_cost(np.array([-1], np.int8)))[0]
     with pytest.raises(ValueError, match=r"\[0, 1\]"):
         rm.cost_to_occupancy(np.array([-0.1], np.float32))
@@ -48,8 +49,13 @@ def test_occupancy_grid_layout_and_roundtrip(factory):
     info = message.info
     assert (info.width, info.height, info.resolution) == (3, 2, 0.5)
     x00, y00 = grid.position_of(0, 0)
-    assert (info.origin.position.x, info.origin.position.y) == (x00 - 0.25, y00 - 0.25)  # corner of cell (0, 0)
-    np.testing.assert_array_equal(message.data, [0, 25, -1, 50, 99, 100])  # row-major from (0, 0), x fastest
+    assert (info.origin.position.x, info.origin.position.y) == (
+        x00 - 0.25,
+        y00 - 0.25,
+    )  # corner of cell (0, 0)
+    np.testing.assert_array_equal(
+        message.data, [0, 25, -1, 50, 99, 100]
+    )  # row-major from (0, 0), x fastest
     back, frame_id, stamp = rm.occupancy_grid_to_grid(message, "cost")
     assert (frame_id, stamp) == ("map", 7.5)
     assert back.origin_index == grid.origin_index and back.shape == grid.shape
@@ -64,7 +70,10 @@ def test_grid_map_data_order_by_hand(factory):
     # flat k = i + 3 j holds our cell (row 1 - j, col 2 - i).
     np.testing.assert_array_equal(array.data, [12, 11, 10, 2, 1, 0])
     dims = array.layout.dim
-    assert [(d.label, d.size, d.stride) for d in dims] == [("column_index", 2, 6), ("row_index", 3, 3)]
+    assert [(d.label, d.size, d.stride) for d in dims] == [
+        ("column_index", 2, 6),
+        ("row_index", 3, 3),
+    ]
     assert (message.info.length_x, message.info.length_y) == (1.5, 1.0)
     assert (message.info.pose.position.x, message.info.pose.position.y) == grid.center
     header = message.info.header if factory.ros1 else message.header
@@ -80,32 +89,48 @@ def _dim(label, size, stride):
 
 def _grid_map_message(data, dims, start=(0, 0)):
     cx, cy = numbered_grid().center
-    pose = SimpleNamespace(position=SimpleNamespace(x=cx, y=cy, z=0.0),
-                           orientation=SimpleNamespace(x=0.0, y=0.0, z=0.0, w=1.0))
+    pose = SimpleNamespace(
+        position=SimpleNamespace(x=cx, y=cy, z=0.0),
+        orientation=SimpleNamespace(x=0.0, y=0.0, z=0.0, w=1.0),
+    )
     header = SimpleNamespace(frame_id="map", stamp=SimpleNamespace(sec=1, nanosec=0))
     info = SimpleNamespace(resolution=0.5, length_x=1.5, length_y=1.0, pose=pose)
     array = SimpleNamespace(layout=SimpleNamespace(dim=dims, data_offset=0), data=np.float32(data))
-    return SimpleNamespace(header=header, info=info, layers=["v"], basic_layers=[], data=[array],
-                           outer_start_index=start[0], inner_start_index=start[1])
+    return SimpleNamespace(
+        header=header,
+        info=info,
+        layers=["v"],
+        basic_layers=[],
+        data=[array],
+        outer_start_index=start[0],
+        inner_start_index=start[1],
+    )
 
 
 def test_grid_map_row_major_and_circular_start_index():
     expected = numbered_grid()["v"]
     # Row-major storage of the same (i, j) matrix: flat k = 2 i + j.
-    row_major = _grid_map_message([12, 2, 11, 1, 10, 0], [_dim("row_index", 3, 6), _dim("column_index", 2, 2)])
+    row_major = _grid_map_message(
+        [12, 2, 11, 1, 10, 0], [_dim("row_index", 3, 6), _dim("column_index", 2, 2)]
+    )
     np.testing.assert_array_equal(rm.grid_map_message_to_grid(row_major)[0]["v"], expected)
     # Buffer start (1, 0): logical i = 0 is stored at buffer row 1, so buffer rows are rotated by one.
     buffer = np.array([[12, 2], [11, 1], [10, 0]], np.float32)  # logical (i, j)
     rotated = np.roll(buffer, 1, axis=0)
-    message = _grid_map_message(rotated.reshape(-1, order="F"), [_dim("column_index", 2, 6), _dim("row_index", 3, 3)],
-                                start=(1, 0))
+    message = _grid_map_message(
+        rotated.reshape(-1, order="F"),
+        [_dim("column_index", 2, 6), _dim("row_index", 3, 3)],
+        start=(1, 0),
+    )
     np.testing.assert_array_equal(rm.grid_map_message_to_grid(message)[0]["v"], expected)
 
 
 def test_off_lattice_and_rotated_maps_are_refused():
     # nav2 maps often have their corner at whole metres: cell centres then sit half a cell off our lattice.
-    origin = SimpleNamespace(position=SimpleNamespace(x=-10.0, y=-10.0, z=0.0),
-                             orientation=SimpleNamespace(x=0.0, y=0.0, z=0.0, w=1.0))
+    origin = SimpleNamespace(
+        position=SimpleNamespace(x=-10.0, y=-10.0, z=0.0),
+        orientation=SimpleNamespace(x=0.0, y=0.0, z=0.0, w=1.0),
+    )
     info = SimpleNamespace(width=2, height=1, resolution=0.05, origin=origin)
     header = SimpleNamespace(frame_id="map", stamp=SimpleNamespace(sec=0, nanosec=0))
     message = SimpleNamespace(header=header, info=info, data=[0, 100])

@@ -14,8 +14,12 @@ from hybridtrav.io.ros_types import factory_for  # noqa: E402
 from hybridtrav.io.sensor_bag import SensorBagLayout, write_sensor_bag  # noqa: E402
 
 K = np.array([[50.0, 0.0, 8.0], [0.0, 50.0, 6.0], [0.0, 0.0, 1.0]])
-T_CAMERA_LIDAR = np.array([[0.0, -1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.1], [1.0, 0.0, 0.0, -0.2], [0.0, 0.0, 0.0, 1.0]])
-T_BODY_LIDAR = np.array([[1.0, 0.0, 0.0, 0.3], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.8], [0.0, 0.0, 0.0, 1.0]])
+T_CAMERA_LIDAR = np.array(
+    [[0.0, -1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.1], [1.0, 0.0, 0.0, -0.2], [0.0, 0.0, 0.0, 1.0]]
+)
+T_BODY_LIDAR = np.array(
+    [[1.0, 0.0, 0.0, 0.3], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.8], [0.0, 0.0, 0.0, 1.0]]
+)
 
 
 def pose(i: int) -> np.ndarray:
@@ -28,18 +32,28 @@ def pose(i: int) -> np.ndarray:
 
 def drive(n: int = 4, image_every: int = 1) -> list[Frame]:
     rng = np.random.default_rng(7)
-    camera = CameraCalibration(K=K, distortion=np.array([-0.1, 0.01, 0.001, 0.002, 0.0]), width=16, height=12,
-                               T_camera_lidar=T_CAMERA_LIDAR)
+    camera = CameraCalibration(
+        K=K,
+        distortion=np.array([-0.1, 0.01, 0.001, 0.002, 0.0]),
+        width=16,
+        height=12,
+        T_camera_lidar=T_CAMERA_LIDAR,
+    )
     covariance = np.diag([0.01, 0.02, 0.03, 0.001, 0.002, 0.003])
     frames = []
     for i in range(n):
         has_image = i % image_every == 0
-        frames.append(Frame(
-            T_map_lidar=pose(i), stamp=1000.0 + 0.1 * i, index=i, pose_covariance=covariance,
-            points=rng.normal(size=(30, 3)).astype(np.float32),
-            image=rng.integers(0, 256, (12, 16, 3), dtype=np.uint8) if has_image else None,
-            camera=camera if has_image else None,
-        ))
+        frames.append(
+            Frame(
+                T_map_lidar=pose(i),
+                stamp=1000.0 + 0.1 * i,
+                index=i,
+                pose_covariance=covariance,
+                points=rng.normal(size=(30, 3)).astype(np.float32),
+                image=rng.integers(0, 256, (12, 16, 3), dtype=np.uint8) if has_image else None,
+                camera=camera if has_image else None,
+            )
+        )
     return frames
 
 
@@ -55,12 +69,16 @@ def assert_same(expected: Frame, got: Frame, covariance: bool = True) -> None:
         np.testing.assert_allclose(got.pose_covariance, expected.pose_covariance, atol=1e-15)
 
 
-@pytest.mark.parametrize("name, storage", [("drive.bag", None), ("drive_mcap", "mcap"), ("drive_db3", "sqlite3")])
+@pytest.mark.parametrize(
+    "name, storage", [("drive.bag", None), ("drive_mcap", "mcap"), ("drive_db3", "sqlite3")]
+)
 def test_frames_roundtrip_through_every_bag_format(tmp_path, name, storage):
     frames = drive()
     path = write_sensor_bag(tmp_path / name, frames, T_body_lidar=T_BODY_LIDAR, storage=storage)
     sequence = RosbagSequence(path)
-    assert len(sequence) == 4 and sequence.map_frame == "map" and sequence.lidar_frame == "os1_lidar"
+    assert (
+        len(sequence) == 4 and sequence.map_frame == "map" and sequence.lidar_frame == "os1_lidar"
+    )
     got = list(sequence)
     assert [f.index for f in got] == [0, 1, 2, 3]
     for expected, frame in zip(frames, got):
@@ -86,7 +104,12 @@ def test_a_ros2_storage_file_path_opens_its_folder(tmp_path):
 def test_pairing_rules():
     # Clouds at 0.0, 0.1, 0.2; images at 0.01, 0.12 (both near cloud 0.1?) and 0.5 (too far from any).
     plan = pair_by_stamp([0.0, 0.1, 0.2], [0.02, 0.09, 0.5], tolerance=0.05)
-    assert [(p.stamp, p.cloud, p.image) for p in plan] == [(0.0, 0, 0), (0.1, 1, 1), (0.2, 2, None), (0.5, None, 2)]
+    assert [(p.stamp, p.cloud, p.image) for p in plan] == [
+        (0.0, 0, 0),
+        (0.1, 1, 1),
+        (0.2, 2, None),
+        (0.5, None, 2),
+    ]
     # Two clouds want the same image: the nearer one gets it.
     plan = pair_by_stamp([0.0, 0.03], [0.02], tolerance=0.05)
     assert [(p.cloud, p.image) for p in plan] == [(0, None), (1, 0)]
@@ -100,16 +123,25 @@ def test_missing_images_and_header_stamps_not_record_time(tmp_path):
 
     path = tmp_path / "late.bag"
     with Writer(path) as writer:
+
         def put(topic, message, record):
             if topic not in connections:
-                connections[topic] = writer.add_connection(topic, message.__msgtype__, typestore=store)
-            writer.write(connections[topic], int(record * 1e9), store.serialize_ros1(message, message.__msgtype__))
+                connections[topic] = writer.add_connection(
+                    topic, message.__msgtype__, typestore=store
+                )
+            writer.write(
+                connections[topic],
+                int(record * 1e9),
+                store.serialize_ros1(message, message.__msgtype__),
+            )
 
         connections: dict = {}
         for i, stamp in enumerate([10.0, 10.1, 10.2]):
             body = rm.StampedTransform("odom", "base_link", stamp, pose(i))
             put("/odom", rm.odometry_message(factory, body, np.eye(6) * 0.01), stamp + 5.0)
-            cloud = rm.points_to_pointcloud2(factory, np.full((2, 3), float(i), np.float32), "base_link", stamp)
+            cloud = rm.points_to_pointcloud2(
+                factory, np.full((2, 3), float(i), np.float32), "base_link", stamp
+            )
             put("/points", cloud, stamp + 5.0)
         image = rm.numpy_to_image(factory, np.zeros((2, 3, 3), np.uint8), "rgb8", "cam", 10.11)
         put("/image", image, 20.0)
@@ -125,7 +157,9 @@ def test_frames_before_the_first_pose_are_skipped(tmp_path, caplog):
     frames = drive(3)
     path = write_sensor_bag(tmp_path / "d.bag", frames, T_body_lidar=T_BODY_LIDAR)
     sequence = RosbagSequence(path, tf_tolerance=0.0)
-    sequence._contents.buffer._edges["base_link"].stamps[0] = 1000.05  # pretend odometry starts late
+    sequence._contents.buffer._edges["base_link"].stamps[0] = (
+        1000.05  # pretend odometry starts late
+    )
     got = list(sequence)
     assert [f.stamp for f in got] == pytest.approx([1000.1, 1000.2]) and sequence.skipped == 1
     assert "skipping the frame at t=1000.000000" in caplog.text
@@ -133,7 +167,10 @@ def test_frames_before_the_first_pose_are_skipped(tmp_path, caplog):
 
 def test_topic_errors_list_the_bags_topics(tmp_path):
     path = write_sensor_bag(tmp_path / "d.bag", drive(2))
-    with pytest.raises(KeyError, match=r"no topic '/velodyne_points'.*/os1_cloud_node/points \(sensor_msgs/msg/PointCloud2\)"):
+    with pytest.raises(
+        KeyError,
+        match=r"no topic '/velodyne_points'.*/os1_cloud_node/points \(sensor_msgs/msg/PointCloud2\)",
+    ):
         RosbagSequence(path, cloud_topic="/velodyne_points")
     with pytest.raises(ValueError, match="has type sensor_msgs/msg/Image, expected"):
         RosbagSequence(path, cloud_topic="/pylon_camera_node/image_raw")
@@ -154,10 +191,14 @@ def test_ambiguous_topics_must_be_chosen(tmp_path):
             conn = writer.add_connection(topic, "sensor_msgs/msg/PointCloud2", typestore=store)
             cloud = rm.points_to_pointcloud2(factory, np.zeros((1, 3), np.float32), "lidar", 1.0)
             writer.write(conn, 1, store.serialize_cdr(cloud, cloud.__msgtype__))
-        tf = rm.transforms_to_tf_message(factory, [rm.StampedTransform("map", "lidar", 1.0, np.eye(4))])
+        tf = rm.transforms_to_tf_message(
+            factory, [rm.StampedTransform("map", "lidar", 1.0, np.eye(4))]
+        )
         conn = writer.add_connection("/tf", "tf2_msgs/msg/TFMessage", typestore=store)
         writer.write(conn, 1, store.serialize_cdr(tf, tf.__msgtype__))
-    with pytest.raises(ValueError, match=r"several topics for cloud_topic \(\['/a/points', '/b/points'\]\)"):
+    with pytest.raises(
+        ValueError, match=r"several topics for cloud_topic \(\['/a/points', '/b/points'\]\)"
+    ):
         RosbagSequence(path)
     (frame,) = RosbagSequence(path, cloud_topic="/b/points")
     assert frame.points.shape == (1, 3) and frame.pose_covariance is None
@@ -169,7 +210,11 @@ def test_missing_and_corrupt_bags(tmp_path):
     (tmp_path / "junk.bag").write_bytes(b"#ROSBAG V2.0\n" + b"\x00" * 64)
     with pytest.raises(ValueError, match="cannot read bag"):
         RosbagSequence(tmp_path / "junk.bag")
-    for name, storage, file_name in [("d.bag", None, ""), ("m", "mcap", "m.mcap"), ("s", "sqlite3", "s.db3")]:
+    for name, storage, file_name in [
+        ("d.bag", None, ""),
+        ("m", "mcap", "m.mcap"),
+        ("s", "sqlite3", "s.db3"),
+    ]:
         path = write_sensor_bag(tmp_path / name, drive(2), storage=storage)
         damaged = path / file_name if file_name else path
         data = damaged.read_bytes()

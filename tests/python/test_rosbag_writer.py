@@ -44,10 +44,16 @@ def test_cost_map_bag_roundtrip(tmp_path, name, storage):
     path = write_cost_map_bag(tmp_path / name, grids, storage=storage)
     messages = read_back(path)
     assert [(t, m) for t, m, _, _ in messages] == [
-        ("/hybridtrav/cost_map", "nav_msgs/msg/OccupancyGrid"), ("/hybridtrav/grid_map", "grid_map_msgs/msg/GridMap")] * 2
+        ("/hybridtrav/cost_map", "nav_msgs/msg/OccupancyGrid"),
+        ("/hybridtrav/grid_map", "grid_map_msgs/msg/GridMap"),
+    ] * 2
     assert [ns for _, _, ns, _ in messages] == [100_000_000_000] * 2 + [100_100_000_000] * 2
-    for (grid, stamp), (_, _, _, occupancy), (_, _, _, grid_map) in zip(grids, messages[0::2], messages[1::2]):
-        np.testing.assert_array_equal(occupancy.data, rm.cost_to_occupancy(grid["fused_cost"]).reshape(-1))
+    for (grid, stamp), (_, _, _, occupancy), (_, _, _, grid_map) in zip(
+        grids, messages[0::2], messages[1::2]
+    ):
+        np.testing.assert_array_equal(
+            occupancy.data, rm.cost_to_occupancy(grid["fused_cost"]).reshape(-1)
+        )
         back, frame_id, back_stamp = rm.occupancy_grid_to_grid(occupancy)
         assert back.origin_index == grid.origin_index and (frame_id, back_stamp) == ("map", stamp)
         full, _, _ = rm.grid_map_message_to_grid(grid_map)
@@ -79,3 +85,11 @@ def test_bag_writer_refusals(tmp_path):
     writer.close()
     with pytest.raises(ValueError, match="already closed"):
         writer.write(map_at(0.0), 0.0)
+
+
+def test_missing_rosbags_names_the_extra(tmp_path, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "rosbags", None)  # as if the `bags` extra were not installed
+    with pytest.raises(ImportError, match=r"pip install 'hybridtrav\[bags\]'"):
+        CostMapBagWriter(tmp_path / "maps.bag")

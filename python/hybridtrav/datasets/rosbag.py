@@ -21,7 +21,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
 from hybridtrav.frame import CameraCalibration, Frame
 from hybridtrav.io import ros_messages as rm
 from hybridtrav.io.bag_reader import BagContents, open_bag, select_topics
@@ -37,7 +36,9 @@ class _Planned:
     image: int | None
 
 
-def pair_by_stamp(cloud_stamps: list[float], image_stamps: list[float], tolerance: float) -> list[_Planned]:
+def pair_by_stamp(
+    cloud_stamps: list[float], image_stamps: list[float], tolerance: float
+) -> list[_Planned]:
     """Pair each cloud with the nearest image within `tolerance` s (nearest pairs win); sort by stamp."""
     order = sorted(range(len(image_stamps)), key=image_stamps.__getitem__)
     sorted_images = [image_stamps[i] for i in order]
@@ -70,9 +71,16 @@ class RosbagSequence:
     """
 
     def __init__(
-        self, path: str | os.PathLike[str], cloud_topic: str | None = None, image_topic: str | None = None,
-        camera_info_topic: str | None = None, pose_topic: str | None = None, map_frame: str | None = None,
-        body_frame: str = "base_link", sync_tolerance: float = 0.05, tf_tolerance: float = 0.1,
+        self,
+        path: str | os.PathLike[str],
+        cloud_topic: str | None = None,
+        image_topic: str | None = None,
+        camera_info_topic: str | None = None,
+        pose_topic: str | None = None,
+        map_frame: str | None = None,
+        body_frame: str = "base_link",
+        sync_tolerance: float = 0.05,
+        tf_tolerance: float = 0.1,
     ) -> None:
         if not sync_tolerance >= 0:
             raise ValueError(f"sync_tolerance must be >= 0 seconds, got {sync_tolerance}")
@@ -80,9 +88,12 @@ class RosbagSequence:
         self.sync_tolerance = sync_tolerance
         self.skipped = 0
         with open_bag(self.path) as reader:
-            self.topic_types: dict[str, str] = {name: info.msgtype for name, info in reader.topics.items()}
-            self.selected = select_topics(self.path, self.topic_types, cloud_topic, image_topic,
-                                          camera_info_topic, pose_topic)
+            self.topic_types: dict[str, str] = {
+                name: info.msgtype for name, info in reader.topics.items()
+            }
+            self.selected = select_topics(
+                self.path, self.topic_types, cloud_topic, image_topic, camera_info_topic, pose_topic
+            )
             self._contents = BagContents.read(reader, self.selected, body_frame, tf_tolerance)
         c = self._contents
         self.lidar_frame = c.cloud_frame or c.pose_child or c.image_frame
@@ -111,7 +122,9 @@ class RosbagSequence:
                 else:
                     index, key = wanted_images[ordinal], "image"
                 parts.setdefault(index, {})[key] = message
-                while next_index < len(self._plan) and self._complete(self._plan[next_index], parts.get(next_index)):
+                while next_index < len(self._plan) and self._complete(
+                    self._plan[next_index], parts.get(next_index)
+                ):
                     frame = self._build(self._plan[next_index], parts.pop(next_index), emitted)
                     next_index += 1
                     if frame is not None:
@@ -135,10 +148,21 @@ class RosbagSequence:
         image = camera = None
         if "image" in got:
             message = got["image"]
-            image = rm.compressed_image_to_rgb(message) if hasattr(message, "format") else rm.image_to_rgb(message)
+            image = (
+                rm.compressed_image_to_rgb(message)
+                if hasattr(message, "format")
+                else rm.image_to_rgb(message)
+            )
             camera = self._camera(message, c.image_stamps[plan.image])
-        return Frame(T_map_lidar=T_map_lidar, stamp=plan.stamp, points=points, image=image,
-                     pose_covariance=self._covariance(plan.stamp), camera=camera, index=index)
+        return Frame(
+            T_map_lidar=T_map_lidar,
+            stamp=plan.stamp,
+            points=points,
+            image=image,
+            pose_covariance=self._covariance(plan.stamp),
+            camera=camera,
+            index=index,
+        )
 
     def _camera(self, image_message: Any, stamp: float) -> CameraCalibration | None:
         intrinsics = self._contents.camera_at(stamp)
@@ -150,8 +174,13 @@ class RosbagSequence:
         except TransformError as error:
             log.warning("image at t=%.6f s has no camera -> lidar transform: %s", stamp, error)
             return None
-        return CameraCalibration(K=intrinsics.K, distortion=intrinsics.distortion, width=intrinsics.width,
-                                 height=intrinsics.height, T_camera_lidar=T_camera_lidar)
+        return CameraCalibration(
+            K=intrinsics.K,
+            distortion=intrinsics.distortion,
+            width=intrinsics.width,
+            height=intrinsics.height,
+            T_camera_lidar=T_camera_lidar,
+        )
 
     def _covariance(self, stamp: float) -> np.ndarray | None:
         c = self._contents

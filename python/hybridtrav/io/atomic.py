@@ -40,7 +40,9 @@ def _fsync_tree(path: Path) -> None:
 
 
 def _fsync_folder(folder: Path) -> None:
-    with contextlib.suppress(OSError):  # some file systems refuse fsync on folders; the rename stays atomic
+    with contextlib.suppress(
+        OSError
+    ):  # some file systems refuse fsync on folders; the rename stays atomic
         fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
         try:
             os.fsync(fd)
@@ -76,7 +78,9 @@ def atomic_output(path: str | os.PathLike[str]) -> Iterator[Path]:
     try:
         scratch = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.tmp-"))
     except OSError as error:
-        raise PermissionError(f"cannot write into output folder {target.parent}: {error}") from error
+        raise PermissionError(
+            f"cannot write into output folder {target.parent}: {error}"
+        ) from error
     temp = scratch / target.name
     try:
         yield temp

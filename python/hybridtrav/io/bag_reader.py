@@ -38,7 +38,11 @@ def open_bag(path: str | os.PathLike[str]) -> Iterator[Any]:
     path = Path(path)
     if not path.exists():
         raise FileNotFoundError(f"no bag at {path}")
-    if path.is_file() and path.suffix in (".db3", ".mcap") and (path.parent / "metadata.yaml").is_file():
+    if (
+        path.is_file()
+        and path.suffix in (".db3", ".mcap")
+        and (path.parent / "metadata.yaml").is_file()
+    ):
         path = path.parent  # a ROS 2 bag is its folder
     ros1 = path.is_file()
     try:
@@ -61,13 +65,24 @@ def _damage_errors() -> tuple[type[BaseException], ...]:
     from rosbags.rosbag1 import ReaderError as Ros1ReaderError
     from rosbags.rosbag2 import ReaderError as Ros2ReaderError
 
-    return (AnyReaderError, Ros1ReaderError, Ros2ReaderError, struct.error, EOFError, OverflowError,
-            UnicodeDecodeError, IndexError)
+    return (
+        AnyReaderError,
+        Ros1ReaderError,
+        Ros2ReaderError,
+        struct.error,
+        EOFError,
+        OverflowError,
+        UnicodeDecodeError,
+        IndexError,
+    )
 
 
 def describe_topics(topics: dict[str, str]) -> str:
     """One line per topic, 'name (type)', for error messages."""
-    return "\n".join(f"  {name} ({msgtype})" for name, msgtype in sorted(topics.items())) or "  (no topics)"
+    return (
+        "\n".join(f"  {name} ({msgtype})" for name, msgtype in sorted(topics.items()))
+        or "  (no topics)"
+    )
 
 
 @dataclass
@@ -81,27 +96,40 @@ class SelectedTopics:
     tf: list[str]
 
 
-def _select(path: Path, topics: dict[str, str], requested: str | None, types: tuple[str, ...],
-            argument: str) -> str | None:
+def _select(
+    path: Path, topics: dict[str, str], requested: str | None, types: tuple[str, ...], argument: str
+) -> str | None:
     if requested == "":
         return None  # switched off by the caller
     if requested is not None:
         if requested not in topics:
-            raise KeyError(f"bag {path} has no topic {requested!r} ({argument}); its topics are:\n"
-                           f"{describe_topics(topics)}")
+            raise KeyError(
+                f"bag {path} has no topic {requested!r} ({argument}); its topics are:\n"
+                f"{describe_topics(topics)}"
+            )
         if topics[requested] not in types:
-            raise ValueError(f"topic {requested!r} in bag {path} has type {topics[requested]}, expected one of "
-                             f"{list(types)} for {argument}")
+            raise ValueError(
+                f"topic {requested!r} in bag {path} has type {topics[requested]}, expected one of "
+                f"{list(types)} for {argument}"
+            )
         return requested
     candidates = sorted(name for name, msgtype in topics.items() if msgtype in types)
     if len(candidates) > 1:
-        raise ValueError(f"bag {path} has several topics for {argument} ({candidates}); choose one with "
-                         f"{argument}=...; its topics are:\n{describe_topics(topics)}")
+        raise ValueError(
+            f"bag {path} has several topics for {argument} ({candidates}); choose one with "
+            f"{argument}=...; its topics are:\n{describe_topics(topics)}"
+        )
     return candidates[0] if candidates else None
 
 
-def select_topics(path: Path, topics: dict[str, str], cloud: str | None, image: str | None,
-                  camera_info: str | None, pose: str | None) -> SelectedTopics:
+def select_topics(
+    path: Path,
+    topics: dict[str, str],
+    cloud: str | None,
+    image: str | None,
+    camera_info: str | None,
+    pose: str | None,
+) -> SelectedTopics:
     """Check or choose every topic; an error lists the bag's topics when one is missing or wrong."""
     selected = SelectedTopics(
         cloud=_select(path, topics, cloud, CLOUD_TYPES, "cloud_topic"),
@@ -111,11 +139,15 @@ def select_topics(path: Path, topics: dict[str, str], cloud: str | None, image: 
         tf=sorted(name for name, msgtype in topics.items() if msgtype in TF_TYPES),
     )
     if selected.cloud is None and selected.image is None:
-        raise ValueError(f"bag {path} has no PointCloud2, Image or CompressedImage topic to read; its topics "
-                         f"are:\n{describe_topics(topics)}")
+        raise ValueError(
+            f"bag {path} has no PointCloud2, Image or CompressedImage topic to read; its topics "
+            f"are:\n{describe_topics(topics)}"
+        )
     if selected.pose is None and not selected.tf:
-        raise ValueError(f"bag {path} has no pose: no Odometry / PoseWithCovarianceStamped topic and no /tf; "
-                         f"its topics are:\n{describe_topics(topics)}")
+        raise ValueError(
+            f"bag {path} has no pose: no Odometry / PoseWithCovarianceStamped topic and no /tf; "
+            f"its topics are:\n{describe_topics(topics)}"
+        )
     return selected
 
 
@@ -136,10 +168,14 @@ class BagContents:
     cameras: list[rm.CameraIntrinsics] = field(default_factory=list)
 
     @classmethod
-    def read(cls, reader: Any, selected: SelectedTopics, body_frame: str, tf_tolerance: float) -> BagContents:
+    def read(
+        cls, reader: Any, selected: SelectedTopics, body_frame: str, tf_tolerance: float
+    ) -> BagContents:
         """Index the bag: one pass over every selected topic, in record order."""
         contents = cls(buffer=TransformBuffer(tf_tolerance))
-        wanted = [t for t in (selected.cloud, selected.image, selected.camera_info, selected.pose) if t]
+        wanted = [
+            t for t in (selected.cloud, selected.image, selected.camera_info, selected.pose) if t
+        ]
         connections = [c for c in reader.connections if c.topic in wanted + selected.tf]
         tf_entries = []
         for connection, _, raw in reader.messages(connections=connections):
@@ -155,10 +191,15 @@ class BagContents:
                 contents.image_stamps.append(rm.header_stamp(message))
                 contents.image_frame = contents.image_frame or message.header.frame_id.lstrip("/")
             elif topic == selected.camera_info:
-                contents._add_camera(rm.header_stamp(message), rm.camera_info_to_intrinsics(message))
+                contents._add_camera(
+                    rm.header_stamp(message), rm.camera_info_to_intrinsics(message)
+                )
             else:
                 contents._add_pose(message, body_frame)
-        for entry, static in tf_entries:  # the pose topic owns its child frame: TF for it is ignored
+        for (
+            entry,
+            static,
+        ) in tf_entries:  # the pose topic owns its child frame: TF for it is ignored
             if entry.child != contents.pose_child:
                 contents.buffer.add(entry, static=static)
         return contents
@@ -172,7 +213,10 @@ class BagContents:
         transform, covariance = rm.pose_message_to_transform(message)
         child = transform.child or body_frame
         transform = rm.StampedTransform(transform.parent, child, transform.stamp, transform.matrix)
-        self.pose_parent, self.pose_child = self.pose_parent or transform.parent, self.pose_child or child
+        self.pose_parent, self.pose_child = (
+            self.pose_parent or transform.parent,
+            self.pose_child or child,
+        )
         self.buffer.add(transform)
         k = bisect.bisect_right(self.covariance_stamps, transform.stamp)
         self.covariance_stamps.insert(k, transform.stamp)

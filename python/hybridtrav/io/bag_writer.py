@@ -32,9 +32,14 @@ class CostMapBagWriter:
     """
 
     def __init__(
-        self, path: str | os.PathLike[str], storage: str | None = None, cost_layer: str = "fused_cost",
-        occupancy_topic: str = "/hybridtrav/cost_map", grid_map_topic: str = "/hybridtrav/grid_map",
-        frame_id: str = "map", grid_map_layers: list[str] | None = None,
+        self,
+        path: str | os.PathLike[str],
+        storage: str | None = None,
+        cost_layer: str = "fused_cost",
+        occupancy_topic: str = "/hybridtrav/cost_map",
+        grid_map_topic: str = "/hybridtrav/grid_map",
+        frame_id: str = "map",
+        grid_map_layers: list[str] | None = None,
     ) -> None:
         require_rosbags()
         self.path = Path(path)
@@ -42,8 +47,10 @@ class CostMapBagWriter:
         if self.storage not in STORAGES:
             raise ValueError(f"storage must be one of {STORAGES}, got {self.storage!r}")
         if (self.storage == "ros1") != (self.path.suffix == ".bag"):
-            raise ValueError(f"a ROS 1 bag path ends in .bag and a ROS 2 bag folder does not; got {self.path} "
-                             f"with storage {self.storage!r}")
+            raise ValueError(
+                f"a ROS 1 bag path ends in .bag and a ROS 2 bag folder does not; got {self.path} "
+                f"with storage {self.storage!r}"
+            )
         self.cost_layer, self.frame_id, self.grid_map_layers = cost_layer, frame_id, grid_map_layers
         self.topics = (occupancy_topic, grid_map_topic)
         self.factory = factory_for(self.storage == "ros1")
@@ -80,8 +87,12 @@ class CostMapBagWriter:
         """Append the OccupancyGrid of `cost_layer` and the GridMap of `grid` at `stamp` seconds."""
         if self._writer is None:
             raise ValueError(f"bag {self.path} is already closed")
-        occupancy = grid_to_occupancy_grid(self.factory, grid, self.cost_layer, self.frame_id, stamp)
-        grid_map = grid_to_grid_map_message(self.factory, grid, self.frame_id, stamp, self.grid_map_layers)
+        occupancy = grid_to_occupancy_grid(
+            self.factory, grid, self.cost_layer, self.frame_id, stamp
+        )
+        grid_map = grid_to_grid_map_message(
+            self.factory, grid, self.frame_id, stamp, self.grid_map_layers
+        )
         sec, nanosec = seconds_to_sec_nanosec(stamp)
         time_ns = sec * 1_000_000_000 + nanosec
         typestore = self.factory.typestore
@@ -103,7 +114,9 @@ class CostMapBagWriter:
         if self._writer is not None:
             self._writer = None
             error = RuntimeError(f"writing bag {self.path} was aborted")
-            with contextlib.suppress(Exception):  # the bag is being thrown away: its close may fail too
+            with contextlib.suppress(
+                Exception
+            ):  # the bag is being thrown away: its close may fail too
                 self._stack.__exit__(RuntimeError, error, None)
 
     def __enter__(self) -> CostMapBagWriter:

@@ -42,18 +42,28 @@ def _check_thresholds(occupied_thresh: float, free_thresh: float, mode: str) -> 
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
     if not 0.0 <= free_thresh < occupied_thresh <= 1.0:
-        raise ValueError(f"need 0 <= free_thresh < occupied_thresh <= 1, got {free_thresh}, {occupied_thresh}")
+        raise ValueError(
+            f"need 0 <= free_thresh < occupied_thresh <= 1, got {free_thresh}, {occupied_thresh}"
+        )
     if mode == "trinary" and not (1 / 255 < free_thresh and occupied_thresh < 1.0):
-        raise ValueError("trinary mode needs free_thresh > 1/255 and occupied_thresh < 1 for its grey levels")
+        raise ValueError(
+            "trinary mode needs free_thresh > 1/255 and occupied_thresh < 1 for its grey levels"
+        )
     if mode == "scale" and occupied_thresh - free_thresh <= 100 / 255:
-        raise ValueError("scale mode needs occupied_thresh - free_thresh > 100/255 to store every value exactly")
+        raise ValueError(
+            "scale mode needs occupied_thresh - free_thresh > 100/255 to store every value exactly"
+        )
 
 
 def _occupancy_to_pixels(v: np.ndarray, mode: str, occupied: float, free: float) -> np.ndarray:
     """Image pixels (before negation) that map_server reads back as the intended values."""
     if mode == "trinary":
         # 205 is map_saver's unknown grey; use the middle grey when the thresholds would read it as free.
-        unknown = 205 if free <= 1 - 205 / 255 <= occupied else int(round(255 * (1 - (free + occupied) / 2)))
+        unknown = (
+            205
+            if free <= 1 - 205 / 255 <= occupied
+            else int(round(255 * (1 - (free + occupied) / 2)))
+        )
         pixels = np.full(v.shape, unknown, dtype=np.uint8)
         pixels[(v >= 0) & (v <= 100 * free)] = 254
         pixels[v >= 100 * occupied] = 0
@@ -65,8 +75,13 @@ def _occupancy_to_pixels(v: np.ndarray, mode: str, occupied: float, free: float)
 
 
 def write_nav2_map(
-    yaml_path: str | os.PathLike[str], grid: Any, layer: str = "fused_cost", mode: str = "trinary",
-    occupied_thresh: float = 0.65, free_thresh: float = 0.196, negate: bool = False,
+    yaml_path: str | os.PathLike[str],
+    grid: Any,
+    layer: str = "fused_cost",
+    mode: str = "trinary",
+    occupied_thresh: float = 0.65,
+    free_thresh: float = 0.196,
+    negate: bool = False,
 ) -> tuple[Path, Path]:
     """Write `layer` of `grid` as a map_server YAML + image (PGM for trinary, PNG for scale).
 
@@ -92,11 +107,17 @@ def write_nav2_map(
     x0, y0 = grid.position_of(0, 0)
     half = grid.resolution / 2
     document = {
-        "image": image_path.name, "mode": mode, "resolution": float(grid.resolution),
-        "origin": [float(x0 - half), float(y0 - half), 0.0], "negate": int(bool(negate)),
-        "occupied_thresh": float(occupied_thresh), "free_thresh": float(free_thresh),
+        "image": image_path.name,
+        "mode": mode,
+        "resolution": float(grid.resolution),
+        "origin": [float(x0 - half), float(y0 - half), 0.0],
+        "negate": int(bool(negate)),
+        "occupied_thresh": float(occupied_thresh),
+        "free_thresh": float(free_thresh),
     }
-    with contextlib.ExitStack() as stack:  # exits in reverse: the image is published before the YAML
+    with (
+        contextlib.ExitStack() as stack
+    ):  # exits in reverse: the image is published before the YAML
         yaml_file = stack.enter_context(atomic_write(yaml_path, "w"))
         image_file = stack.enter_context(atomic_write(image_path, "wb"))
         image_file.write(encoded.tobytes())
@@ -104,7 +125,9 @@ def write_nav2_map(
     return yaml_path, image_path
 
 
-def _occupancy_from_pixels(image: np.ndarray, mode: str, negate: bool, occupied: float, free: float) -> np.ndarray:
+def _occupancy_from_pixels(
+    image: np.ndarray, mode: str, negate: bool, occupied: float, free: float
+) -> np.ndarray:
     """map_server's loader: shade -> occ -> value, per pixel."""
     channels = image.reshape(*image.shape[:2], -1).astype(np.float64)
     has_alpha = channels.shape[2] in (2, 4)
@@ -132,7 +155,11 @@ def read_nav2_map(yaml_path: str | os.PathLike[str]) -> Nav2Map:
     document = yaml.safe_load(yaml_path.read_text())
     if not isinstance(document, dict):
         raise ValueError(f"{yaml_path} is not a map_server YAML mapping")
-    missing = [k for k in ("image", "resolution", "origin", "occupied_thresh", "free_thresh") if k not in document]
+    missing = [
+        k
+        for k in ("image", "resolution", "origin", "occupied_thresh", "free_thresh")
+        if k not in document
+    ]
     if missing:
         raise ValueError(f"{yaml_path} lacks the key(s) {missing}")
     mode = document.get("mode", "trinary")
@@ -146,7 +173,13 @@ def read_nav2_map(yaml_path: str | os.PathLike[str]) -> Nav2Map:
     image_path = image_path if image_path.is_absolute() else yaml_path.parent / image_path
     image = cv2.imread(str(image_path), cv2.IMREAD_UNCHANGED)
     if image is None:
-        raise FileNotFoundError(f"map image {image_path} (named in {yaml_path}) is missing or unreadable")
+        raise FileNotFoundError(
+            f"map image {image_path} (named in {yaml_path}) is missing or unreadable"
+        )
     values = _occupancy_from_pixels(image, mode, bool(document.get("negate", 0)), occupied, free)
-    return Nav2Map(occupancy=np.ascontiguousarray(values[::-1]), resolution=float(document["resolution"]),
-                   origin=(origin[0], origin[1], origin[2]), mode=mode)
+    return Nav2Map(
+        occupancy=np.ascontiguousarray(values[::-1]),
+        resolution=float(document["resolution"]),
+        origin=(origin[0], origin[1], origin[2]),
+        mode=mode,
+    )

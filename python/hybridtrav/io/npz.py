@@ -18,8 +18,17 @@ import numpy as np
 from hybridtrav.io.atomic import atomic_write
 
 FORMAT_VERSION = 1
-_KEYS = ("layers", "layer_names", "resolution", "center", "length", "origin_index", "frame_id", "stamp",
-         "format_version")
+_KEYS = (
+    "layers",
+    "layer_names",
+    "resolution",
+    "center",
+    "length",
+    "origin_index",
+    "frame_id",
+    "stamp",
+    "format_version",
+)
 
 
 @dataclass
@@ -32,8 +41,12 @@ class LoadedGrid:
 
 
 def save_grid_npz(
-    path: str | os.PathLike[str], grid: Any, frame_id: str = "map", stamp: float = 0.0,
-    layers: list[str] | None = None, compress: bool = True,
+    path: str | os.PathLike[str],
+    grid: Any,
+    frame_id: str = "map",
+    stamp: float = 0.0,
+    layers: list[str] | None = None,
+    compress: bool = True,
 ) -> Path:
     """Write `layers` (default all) of `grid` with its geometry to `path` atomically; returns the path."""
     names = list(grid.layers if layers is None else layers)
@@ -45,10 +58,15 @@ def save_grid_npz(
     for i, name in enumerate(names):
         stack[i] = grid[name]
     arrays = dict(
-        layers=stack, layer_names=np.array(names, dtype=str), resolution=np.float64(grid.resolution),
-        center=np.array(grid.center, dtype=np.float64), length=np.array(grid.length, dtype=np.float64),
-        origin_index=np.array(grid.origin_index, dtype=np.int64), frame_id=np.array(frame_id),
-        stamp=np.float64(stamp), format_version=np.int64(FORMAT_VERSION),
+        layers=stack,
+        layer_names=np.array(names, dtype=str),
+        resolution=np.float64(grid.resolution),
+        center=np.array(grid.center, dtype=np.float64),
+        length=np.array(grid.length, dtype=np.float64),
+        origin_index=np.array(grid.origin_index, dtype=np.int64),
+        frame_id=np.array(frame_id),
+        stamp=np.float64(stamp),
+        format_version=np.int64(FORMAT_VERSION),
     )
     save = np.savez_compressed if compress else np.savez
     with atomic_write(path, "wb") as handle:
@@ -78,15 +96,23 @@ def load_grid_npz(path: str | os.PathLike[str]) -> LoadedGrid:
         except Exception as error:  # a damaged member (zlib / zipfile errors)
             raise ValueError(f"cannot read grid archive {path}: {error}") from error
     if int(data["format_version"]) != FORMAT_VERSION:
-        raise ValueError(f"{path} has format version {int(data['format_version'])}, expected {FORMAT_VERSION}")
+        raise ValueError(
+            f"{path} has format version {int(data['format_version'])}, expected {FORMAT_VERSION}"
+        )
     resolution = float(data["resolution"])
-    grid = GridMap(length=tuple(data["length"]), resolution=resolution, center=tuple(data["center"]))
+    grid = GridMap(
+        length=tuple(data["length"]), resolution=resolution, center=tuple(data["center"])
+    )
     if grid.origin_index != tuple(int(v) for v in data["origin_index"]):
-        raise ValueError(f"{path}: the stored centre and origin index disagree; the file is corrupt")
+        raise ValueError(
+            f"{path}: the stored centre and origin index disagree; the file is corrupt"
+        )
     layers, names = data["layers"], [str(n) for n in data["layer_names"]]
     if layers.shape != (len(names), *grid.shape) or layers.dtype != np.float32:
-        raise ValueError(f"{path}: layers have shape {layers.shape} {layers.dtype}, expected "
-                         f"{(len(names), *grid.shape)} float32")
+        raise ValueError(
+            f"{path}: layers have shape {layers.shape} {layers.dtype}, expected "
+            f"{(len(names), *grid.shape)} float32"
+        )
     for name, values in zip(names, layers):
         grid.add_layer(name)
         grid[name] = np.ascontiguousarray(values)

@@ -74,7 +74,9 @@ def stamp_to_seconds(stamp: Any) -> float:
         return int(stamp.sec) + int(stamp.nanosec) * 1e-9
     if hasattr(stamp, "nsecs"):
         return int(stamp.secs) + int(stamp.nsecs) * 1e-9
-    raise TypeError(f"not a ROS time stamp: {type(stamp).__name__} has neither sec/nanosec nor secs/nsecs")
+    raise TypeError(
+        f"not a ROS time stamp: {type(stamp).__name__} has neither sec/nanosec nor secs/nsecs"
+    )
 
 
 def header_stamp(message: Any) -> float:

@@ -146,7 +146,9 @@ def pose_message_to_transform(message: Any) -> tuple[StampedTransform, np.ndarra
     '' and the caller names it (the robot's body frame).
     """
     pose_with_covariance = message.pose
-    covariance = check_covariance(covariance_to_matrix(pose_with_covariance.covariance), "pose covariance")
+    covariance = check_covariance(
+        covariance_to_matrix(pose_with_covariance.covariance), "pose covariance"
+    )
     transform = StampedTransform(
         parent=message.header.frame_id.lstrip("/"),
         child=getattr(message, "child_frame_id", "").lstrip("/"),
@@ -172,11 +174,15 @@ def odometry_message(
             pose=matrix_to_pose(factory, transform.matrix),
             covariance=cov.reshape(-1).copy(),
         ),
-        twist=factory.make("geometry_msgs/msg/TwistWithCovariance", twist=twist, covariance=np.zeros(36)),
+        twist=factory.make(
+            "geometry_msgs/msg/TwistWithCovariance", twist=twist, covariance=np.zeros(36)
+        ),
     )
 
 
-def propagate_pose_covariance(covariance: np.ndarray, T_parent_body: np.ndarray, T_body_sensor: np.ndarray) -> np.ndarray:
+def propagate_pose_covariance(
+    covariance: np.ndarray, T_parent_body: np.ndarray, T_body_sensor: np.ndarray
+) -> np.ndarray:
     """Covariance of the sensor pose T_parent_body @ T_body_sensor, given that of the body pose.
 
     Rotation errors are small rotations about the fixed parent axes (ROS's convention), so the
@@ -184,7 +190,9 @@ def propagate_pose_covariance(covariance: np.ndarray, T_parent_body: np.ndarray,
     expressed in the parent frame; the rotation error is unchanged.
     """
     lever = T_parent_body[:3, :3] @ T_body_sensor[:3, 3]
-    skew = np.array([[0.0, -lever[2], lever[1]], [lever[2], 0.0, -lever[0]], [-lever[1], lever[0], 0.0]])
+    skew = np.array(
+        [[0.0, -lever[2], lever[1]], [lever[2], 0.0, -lever[0]], [-lever[1], lever[0], 0.0]]
+    )
     jacobian = np.eye(6)
     jacobian[:3, 3:] = -skew
     result = jacobian @ np.asarray(covariance, dtype=np.float64) @ jacobian.T

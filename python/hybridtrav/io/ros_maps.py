@@ -32,10 +32,14 @@ def cost_to_occupancy(cost: np.ndarray) -> np.ndarray:
     cost = np.asarray(cost, dtype=np.float32)
     known = ~np.isnan(cost)
     if np.any(known & ((cost < 0) | ~np.isfinite(cost))):
-        raise ValueError("costs must lie in [0, 1] (NaN for unknown); found negative or infinite values")
+        raise ValueError(
+            "costs must lie in [0, 1] (NaN for unknown); found negative or infinite values"
+        )
     values = np.full(cost.shape, UNKNOWN, dtype=np.int8)
     scaled = np.clip(np.rint(cost[known].astype(np.float64) * 100.0), 1, 99)
-    values[known] = np.where(cost[known] <= 0, FREE, np.where(cost[known] >= 1, LETHAL, scaled)).astype(np.int8)
+    values[known] = np.where(
+        cost[known] <= 0, FREE, np.where(cost[known] >= 1, LETHAL, scaled)
+    ).astype(np.int8)
     return values
 
 
@@ -55,7 +59,9 @@ def _require_layer(grid: Any, layer: str) -> np.ndarray:
     return np.array(grid[layer], dtype=np.float32)  # a copy: the map may move later
 
 
-def grid_to_occupancy_grid(factory: MessageFactory, grid: Any, layer: str, frame_id: str, stamp: float) -> Any:
+def grid_to_occupancy_grid(
+    factory: MessageFactory, grid: Any, layer: str, frame_id: str, stamp: float
+) -> Any:
     """A nav_msgs/OccupancyGrid of one cost layer of a GridMap (origin = corner of cell (0, 0))."""
     values = cost_to_occupancy(_require_layer(grid, layer))
     rows, cols = grid.shape
@@ -64,13 +70,21 @@ def grid_to_occupancy_grid(factory: MessageFactory, grid: Any, layer: str, frame
     corner[:2, 3] = [x0 - grid.resolution / 2, y0 - grid.resolution / 2]
     header = make_header(factory, frame_id, stamp)
     info = factory.make(
-        "nav_msgs/msg/MapMetaData", map_load_time=header.stamp, resolution=float(grid.resolution),
-        width=cols, height=rows, origin=matrix_to_pose(factory, corner),
+        "nav_msgs/msg/MapMetaData",
+        map_load_time=header.stamp,
+        resolution=float(grid.resolution),
+        width=cols,
+        height=rows,
+        origin=matrix_to_pose(factory, corner),
     )
-    return factory.make("nav_msgs/msg/OccupancyGrid", header=header, info=info, data=values.reshape(-1).copy())
+    return factory.make(
+        "nav_msgs/msg/OccupancyGrid", header=header, info=info, data=values.reshape(-1).copy()
+    )
 
 
-def _grid_from_cell00(resolution: float, cols: int, rows: int, x0: float, y0: float, what: str) -> Any:
+def _grid_from_cell00(
+    resolution: float, cols: int, rows: int, x0: float, y0: float, what: str
+) -> Any:
     """A GridMap whose cell (0, 0) has centre (x0, y0); ValueError when that is off hybridtrav's lattice."""
     from hybridtrav import GridMap
 
@@ -82,7 +96,9 @@ def _grid_from_cell00(resolution: float, cols: int, rows: int, x0: float, y0: fl
         )
     kx, ky = round(kx), round(ky)
     center = ((kx + (cols - 1) / 2) * resolution, (ky + (rows - 1) / 2) * resolution)
-    grid = GridMap(length=(cols * resolution, rows * resolution), resolution=resolution, center=center)
+    grid = GridMap(
+        length=(cols * resolution, rows * resolution), resolution=resolution, center=center
+    )
     if grid.origin_index != (kx, ky):
         raise ValueError(f"{what}: internal lattice mismatch {grid.origin_index} != {(kx, ky)}")
     return grid
@@ -90,7 +106,9 @@ def _grid_from_cell00(resolution: float, cols: int, rows: int, x0: float, y0: fl
 
 def _check_flat_orientation(matrix: np.ndarray, what: str) -> None:
     if not np.allclose(matrix[:3, :3], np.eye(3), atol=1e-9):
-        raise ValueError(f"{what}: a rotated map is not supported (hybridtrav maps are axis-aligned)")
+        raise ValueError(
+            f"{what}: a rotated map is not supported (hybridtrav maps are axis-aligned)"
+        )
 
 
 def occupancy_grid_to_grid(message: Any, layer: str = "cost") -> tuple[Any, str, float]:
@@ -110,8 +128,12 @@ def occupancy_grid_to_grid(message: Any, layer: str = "cost") -> tuple[Any, str,
 
 
 def grid_to_grid_map_message(
-    factory: MessageFactory, grid: Any, frame_id: str, stamp: float,
-    layers: list[str] | None = None, basic_layers: list[str] | None = None,
+    factory: MessageFactory,
+    grid: Any,
+    frame_id: str,
+    stamp: float,
+    layers: list[str] | None = None,
+    basic_layers: list[str] | None = None,
 ) -> Any:
     """A grid_map_msgs/GridMap of `layers` (default: all), column-major, start indices 0."""
     names = list(grid.layers if layers is None else layers)
@@ -119,7 +141,9 @@ def grid_to_grid_map_message(
     centre = np.eye(4)
     centre[:2, 3] = grid.center
     dims = [
-        factory.make("std_msgs/msg/MultiArrayDimension", label="column_index", size=rows, stride=rows * cols),
+        factory.make(
+            "std_msgs/msg/MultiArrayDimension", label="column_index", size=rows, stride=rows * cols
+        ),
         factory.make("std_msgs/msg/MultiArrayDimension", label="row_index", size=cols, stride=cols),
     ]
     data = [
@@ -132,22 +156,36 @@ def grid_to_grid_map_message(
     ]
     header = make_header(factory, frame_id, stamp)
     info_fields = dict(
-        resolution=float(grid.resolution), length_x=float(grid.length[0]), length_y=float(grid.length[1]),
+        resolution=float(grid.resolution),
+        length_x=float(grid.length[0]),
+        length_y=float(grid.length[1]),
         pose=matrix_to_pose(factory, centre),
     )
-    fields = dict(layers=names, basic_layers=list(basic_layers or []), data=data,
-                  outer_start_index=0, inner_start_index=0)
+    fields = dict(
+        layers=names,
+        basic_layers=list(basic_layers or []),
+        data=data,
+        outer_start_index=0,
+        inner_start_index=0,
+    )
     if factory.ros1:  # grid_map's ROS 1 message keeps the header inside GridMapInfo
-        return factory.make("grid_map_msgs/msg/GridMap", info=factory.make(
-            "grid_map_msgs/msg/GridMapInfo", header=header, **info_fields), **fields)
-    return factory.make("grid_map_msgs/msg/GridMap", header=header,
-                        info=factory.make("grid_map_msgs/msg/GridMapInfo", **info_fields), **fields)
+        return factory.make(
+            "grid_map_msgs/msg/GridMap",
+            info=factory.make("grid_map_msgs/msg/GridMapInfo", header=header, **info_fields),
+            **fields,
+        )
+    return factory.make(
+        "grid_map_msgs/msg/GridMap",
+        header=header,
+        info=factory.make("grid_map_msgs/msg/GridMapInfo", **info_fields),
+        **fields,
+    )
 
 
 def _grid_map_layer(array: Any, nx: int, ny: int, start: tuple[int, int], name: str) -> np.ndarray:
     """One Float32MultiArray of grid_map storage -> hybridtrav (rows = y, cols = x) layer."""
     dims = list(array.layout.dim)
-    values = np.asarray(array.data, dtype=np.float32).reshape(-1)[int(array.layout.data_offset):]
+    values = np.asarray(array.data, dtype=np.float32).reshape(-1)[int(array.layout.data_offset) :]
     if len(dims) != 2 or dims[0].label not in ("column_index", "row_index"):
         raise ValueError(f"grid_map layer '{name}': layout labels must be column_index/row_index")
     if values.size < nx * ny:
@@ -167,7 +205,9 @@ def grid_map_message_to_grid(message: Any) -> tuple[Any, str, float]:
     centre = pose_to_matrix(info.pose)
     _check_flat_orientation(centre, "grid_map message")
     if len(message.layers) != len(message.data):
-        raise ValueError(f"grid_map message has {len(message.layers)} layer names but {len(message.data)} arrays")
+        raise ValueError(
+            f"grid_map message has {len(message.layers)} layer names but {len(message.data)} arrays"
+        )
     x0 = centre[0, 3] - nx * resolution / 2 + resolution / 2
     y0 = centre[1, 3] - ny * resolution / 2 + resolution / 2
     grid = _grid_from_cell00(resolution, nx, ny, x0, y0, "grid_map message")

@@ -3,7 +3,8 @@
 Nothing here imports a ROS client library: reading works on any message object with the usual
 attributes (rosbags dataclasses, rospy, rclpy), and writing goes through a `MessageFactory`
 (`RosbagsFactory` for bags; a ROS node passes one that builds its client library's messages). The
-implementations live in small modules by topic; import them from here.
+implementations live in small modules by topic (ros_common, ros_pointcloud, ros_image,
+ros_geometry, ros_maps); import them from here.
 
 - stamps and headers: `stamp_to_seconds`, `header_stamp`, `make_header`, `MessageFactory`, `RosbagsFactory`
 - sensors: `pointcloud2_to_points` / `points_to_pointcloud2`, `image_to_numpy`, `image_to_rgb` /
@@ -42,6 +43,18 @@ from hybridtrav.io.ros_geometry import (
     transform_to_matrix,
     transforms_to_tf_message,
 )
+from hybridtrav.io.ros_image import (
+    IMAGE_ENCODINGS,
+    CameraIntrinsics,
+    camera_info_message,
+    camera_info_to_calibration,
+    camera_info_to_intrinsics,
+    compressed_image_to_rgb,
+    image_to_numpy,
+    image_to_rgb,
+    numpy_to_image,
+    rgb_to_compressed_image,
+)
 from hybridtrav.io.ros_maps import (
     FREE,
     LETHAL,
@@ -53,32 +66,55 @@ from hybridtrav.io.ros_maps import (
     occupancy_grid_to_grid,
     occupancy_to_cost,
 )
-from hybridtrav.io.ros_sensors import (
-    IMAGE_ENCODINGS,
-    CameraIntrinsics,
+from hybridtrav.io.ros_pointcloud import (
     PointCloud,
-    camera_info_message,
-    camera_info_to_calibration,
-    camera_info_to_intrinsics,
-    compressed_image_to_rgb,
-    image_to_numpy,
-    image_to_rgb,
-    numpy_to_image,
     pointcloud2_to_points,
     pointcloud2_to_structured,
     points_to_pointcloud2,
-    rgb_to_compressed_image,
 )
 
 __all__ = [
-    "FREE", "IMAGE_ENCODINGS", "LETHAL", "UNKNOWN", "CameraIntrinsics", "MessageFactory", "PointCloud",
-    "RosbagsFactory", "StampedTransform", "camera_info_message", "camera_info_to_calibration",
-    "camera_info_to_intrinsics", "compressed_image_to_rgb", "cost_to_occupancy", "covariance_to_matrix",
-    "grid_map_message_to_grid", "grid_to_grid_map_message", "grid_to_occupancy_grid", "header_stamp",
-    "image_to_numpy", "image_to_rgb", "make_header", "matrix_to_pose", "matrix_to_transform",
-    "normalize_msgtype", "numpy_to_image", "occupancy_grid_to_grid", "occupancy_to_cost", "odometry_message",
-    "pointcloud2_to_points", "pointcloud2_to_structured", "points_to_pointcloud2", "pose_message_to_transform",
-    "pose_to_matrix", "propagate_pose_covariance", "quaternion_to_rotation", "rgb_to_compressed_image",
-    "rotation_to_quaternion", "seconds_to_sec_nanosec", "stamp_to_seconds", "tf_message_to_transforms",
-    "transform_to_matrix", "transforms_to_tf_message",
+    "FREE",
+    "IMAGE_ENCODINGS",
+    "LETHAL",
+    "UNKNOWN",
+    "CameraIntrinsics",
+    "MessageFactory",
+    "PointCloud",
+    "RosbagsFactory",
+    "StampedTransform",
+    "camera_info_message",
+    "camera_info_to_calibration",
+    "camera_info_to_intrinsics",
+    "compressed_image_to_rgb",
+    "cost_to_occupancy",
+    "covariance_to_matrix",
+    "grid_map_message_to_grid",
+    "grid_to_grid_map_message",
+    "grid_to_occupancy_grid",
+    "header_stamp",
+    "image_to_numpy",
+    "image_to_rgb",
+    "make_header",
+    "matrix_to_pose",
+    "matrix_to_transform",
+    "normalize_msgtype",
+    "numpy_to_image",
+    "occupancy_grid_to_grid",
+    "occupancy_to_cost",
+    "odometry_message",
+    "pointcloud2_to_points",
+    "pointcloud2_to_structured",
+    "points_to_pointcloud2",
+    "pose_message_to_transform",
+    "pose_to_matrix",
+    "propagate_pose_covariance",
+    "quaternion_to_rotation",
+    "rgb_to_compressed_image",
+    "rotation_to_quaternion",
+    "seconds_to_sec_nanosec",
+    "stamp_to_seconds",
+    "tf_message_to_transforms",
+    "transform_to_matrix",
+    "transforms_to_tf_message",
 ]

@@ -38,18 +38,27 @@ class SensorBagLayout:
 
 
 def write_sensor_bag(
-    path: str | os.PathLike[str], frames: Iterable[Frame], layout: SensorBagLayout | None = None,
-    T_body_lidar: np.ndarray | None = None, storage: str | None = None,
+    path: str | os.PathLike[str],
+    frames: Iterable[Frame],
+    layout: SensorBagLayout | None = None,
+    T_body_lidar: np.ndarray | None = None,
+    storage: str | None = None,
 ) -> Path:
     """Write `frames` to a ROS 1 `.bag` (path ends in .bag) or ROS 2 folder (storage 'mcap'/'sqlite3')."""
     require_rosbags()
     layout = layout or SensorBagLayout()
-    if layout.pose_as not in ("odometry", "tf") or layout.image_format not in ("raw", "png", "jpeg"):
+    if layout.pose_as not in ("odometry", "tf") or layout.image_format not in (
+        "raw",
+        "png",
+        "jpeg",
+    ):
         raise ValueError(f"pose_as must be odometry/tf and image_format raw/png/jpeg, got {layout}")
     path = Path(path)
     ros1 = path.suffix == ".bag"
     storage = storage or ("ros1" if ros1 else "mcap")
-    T_body_lidar = check_rigid_transform(np.eye(4) if T_body_lidar is None else T_body_lidar, "T_body_lidar")
+    T_body_lidar = check_rigid_transform(
+        np.eye(4) if T_body_lidar is None else T_body_lidar, "T_body_lidar"
+    )
     factory = factory_for(ros1)
     store = factory.typestore
     serialize = store.serialize_ros1 if ros1 else store.serialize_cdr
@@ -62,7 +71,9 @@ def write_sensor_bag(
             if topic not in connections:
                 connections[topic] = writer.add_connection(topic, msgtype, typestore=store)
             sec, nanosec = rm.seconds_to_sec_nanosec(stamp)
-            writer.write(connections[topic], sec * 1_000_000_000 + nanosec, serialize(message, msgtype))
+            writer.write(
+                connections[topic], sec * 1_000_000_000 + nanosec, serialize(message, msgtype)
+            )
 
         try:
             static_written = False
@@ -93,37 +104,55 @@ def _open_writer(temp: Path, ros1: bool, storage: str) -> object:
     return writer
 
 
-def _static_tf(factory: object, layout: SensorBagLayout, T_body_lidar: np.ndarray, frame: Frame) -> object:
-    transforms = [rm.StampedTransform(layout.body_frame, layout.lidar_frame, frame.stamp, T_body_lidar)]
+def _static_tf(
+    factory: object, layout: SensorBagLayout, T_body_lidar: np.ndarray, frame: Frame
+) -> object:
+    transforms = [
+        rm.StampedTransform(layout.body_frame, layout.lidar_frame, frame.stamp, T_body_lidar)
+    ]
     if frame.camera is not None:
         T_lidar_camera = np.linalg.inv(frame.camera.T_camera_lidar)
-        transforms.append(rm.StampedTransform(layout.lidar_frame, layout.camera_frame, frame.stamp, T_lidar_camera))
+        transforms.append(
+            rm.StampedTransform(
+                layout.lidar_frame, layout.camera_frame, frame.stamp, T_lidar_camera
+            )
+        )
     return rm.transforms_to_tf_message(factory, transforms)
 
 
-def _write_frame(factory: object, layout: SensorBagLayout, T_body_lidar: np.ndarray, frame: Frame, put) -> None:
+def _write_frame(
+    factory: object, layout: SensorBagLayout, T_body_lidar: np.ndarray, frame: Frame, put
+) -> None:
     stamp = frame.stamp
     T_map_body = frame.T_map_lidar @ np.linalg.inv(T_body_lidar)
     body = rm.StampedTransform(layout.map_frame, layout.body_frame, stamp, T_map_body)
     if layout.pose_as == "odometry":
         covariance = None
         if frame.pose_covariance is not None:  # inverse of the reader's body -> lidar propagation
-            covariance = rm.propagate_pose_covariance(frame.pose_covariance, frame.T_map_lidar,
-                                                      np.linalg.inv(T_body_lidar))
+            covariance = rm.propagate_pose_covariance(
+                frame.pose_covariance, frame.T_map_lidar, np.linalg.inv(T_body_lidar)
+            )
         put(layout.odometry_topic, rm.odometry_message(factory, body, covariance), stamp)
     else:
         put("/tf", rm.transforms_to_tf_message(factory, [body]), stamp)
     if frame.points is not None:
-        put(layout.cloud_topic, rm.points_to_pointcloud2(factory, frame.points, layout.lidar_frame, stamp), stamp)
+        put(
+            layout.cloud_topic,
+            rm.points_to_pointcloud2(factory, frame.points, layout.lidar_frame, stamp),
+            stamp,
+        )
     if frame.image is not None:
         if layout.image_format == "raw":
             image = rm.numpy_to_image(factory, frame.image, "rgb8", layout.camera_frame, stamp)
             put(layout.image_topic, image, stamp)
         else:
-            image = rm.rgb_to_compressed_image(factory, frame.image, layout.camera_frame, stamp, layout.image_format)
+            image = rm.rgb_to_compressed_image(
+                factory, frame.image, layout.camera_frame, stamp, layout.image_format
+            )
             put(layout.image_topic + "/compressed", image, stamp)
         if frame.camera is not None:
             cam = frame.camera
-            info = rm.camera_info_message(factory, cam.K, cam.distortion, cam.width, cam.height,
-                                          layout.camera_frame, stamp)
+            info = rm.camera_info_message(
+                factory, cam.K, cam.distortion, cam.width, cam.height, layout.camera_frame, stamp
+            )
             put(layout.camera_info_topic, info, stamp)

@@ -12,7 +12,11 @@ import bisect
 
 import numpy as np
 
-from hybridtrav.io.ros_geometry import StampedTransform, quaternion_to_rotation, rotation_to_quaternion
+from hybridtrav.io.ros_geometry import (
+    StampedTransform,
+    quaternion_to_rotation,
+    rotation_to_quaternion,
+)
 
 
 class TransformError(LookupError):
@@ -64,7 +68,9 @@ class _Edge:
             return self.matrices[index]
         if 0 < index < len(self.stamps):
             t0, t1 = self.stamps[index - 1], self.stamps[index]
-            return interpolate_transform(self.matrices[index - 1], self.matrices[index], (stamp - t0) / (t1 - t0))
+            return interpolate_transform(
+                self.matrices[index - 1], self.matrices[index], (stamp - t0) / (t1 - t0)
+            )
         nearest = 0 if index == 0 else len(self.stamps) - 1
         if abs(self.stamps[nearest] - stamp) <= tolerance:
             return self.matrices[nearest]
@@ -92,10 +98,14 @@ class TransformBuffer:
         """Add T_parent_child at its stamp; a static transform holds at every time."""
         parent, child = transform.parent, transform.child
         if not parent or not child or parent == child:
-            raise ValueError(f"a transform needs two different frame names, got {parent!r} -> {child!r}")
+            raise ValueError(
+                f"a transform needs two different frame names, got {parent!r} -> {child!r}"
+            )
         edge = self._edges.get(child)
         if edge is not None and edge.parent != parent:
-            raise ValueError(f"frame {child!r} already has parent {edge.parent!r}; cannot also be a child of {parent!r}")
+            raise ValueError(
+                f"frame {child!r} already has parent {edge.parent!r}; cannot also be a child of {parent!r}"
+            )
         if edge is None:
             edge = self._edges[child] = _Edge(parent, static)
         elif edge.static != static:
@@ -131,7 +141,9 @@ class TransformBuffer:
         source_chain, target_chain = self._chain(source), self._chain(target)
         common = next((f for f in source_chain if f in target_chain), None)
         if common is None:
-            raise TransformError(f"frames {target!r} and {source!r} are not connected by any transforms")
+            raise TransformError(
+                f"frames {target!r} and {source!r} are not connected by any transforms"
+            )
         T_common_source = self._to_ancestor(source_chain, common, stamp)
         T_common_target = self._to_ancestor(target_chain, common, stamp)
         return np.linalg.inv(T_common_target) @ T_common_source
