@@ -18,7 +18,7 @@ _RIGID_TOLERANCE = 1e-5
 
 
 def check_rigid_transform(matrix: np.ndarray, name: str) -> np.ndarray:
-    """Return `matrix` as a 4x4 float64 array, or raise ValueError unless it is a finite rigid motion.
+    """Return `matrix` as 4x4 float64, or raise ValueError unless it is a finite rigid motion.
 
     Rigid means: last row (0, 0, 0, 1) and an orthonormal rotation block with determinant +1 (within
     1e-5). Used for every transform at an API boundary of the I/O layer.
@@ -41,7 +41,7 @@ def check_rigid_transform(matrix: np.ndarray, name: str) -> np.ndarray:
 
 
 def check_covariance(matrix: np.ndarray, name: str) -> np.ndarray:
-    """Return `matrix` as a 6x6 float64 array, or raise ValueError unless finite, symmetric and PSD."""
+    """Return `matrix` as 6x6 float64, or raise ValueError unless finite, symmetric and PSD."""
     array = np.asarray(matrix, dtype=np.float64)
     if array.shape != (6, 6):
         raise ValueError(f"{name} must be 6x6, got shape {array.shape}")
@@ -57,7 +57,7 @@ def check_covariance(matrix: np.ndarray, name: str) -> np.ndarray:
 
 @dataclass
 class CameraCalibration:
-    """Pinhole intrinsics with plumb-bob distortion, plus where the camera sits relative to the LIDAR.
+    """Pinhole intrinsics with plumb-bob distortion, and the camera's place relative to the LIDAR.
 
     `K` is the 3x3 camera matrix in pixels, `distortion` the five OpenCV/ROS plumb-bob coefficients
     (k1, k2, p1, p2, k3), `width` x `height` the image size in pixels, and `T_camera_lidar` maps
@@ -154,7 +154,8 @@ class Frame:
         if self.camera is not None and self.image is not None:
             if self.image.shape[:2] != (self.camera.height, self.camera.width):
                 raise ValueError(
-                    f"Frame.image is {self.image.shape[1]}x{self.image.shape[0]} but the camera calibration "
+                    f"Frame.image is {self.image.shape[1]}x{self.image.shape[0]} but the camera "
+                    "calibration "
                     f"is for {self.camera.width}x{self.camera.height}"
                 )
         if self.labels is not None:

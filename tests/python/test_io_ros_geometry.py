@@ -72,7 +72,8 @@ def test_odometry_gives_pose_and_covariance_in_ros_order(factory):
 
 
 def test_covariance_propagation_to_a_sensor_one_metre_ahead():
-    # Yaw variance 0.01 rad^2; a sensor 1 m ahead along x gains y variance 0.01 m^2 and y-yaw covariance 0.01.
+    # Yaw variance 0.01 rad^2: a sensor 1 m ahead along x gains y variance 0.01 m^2
+    # and a y-yaw covariance of 0.01.
     covariance = np.zeros((6, 6))
     covariance[5, 5] = 0.01
     out = rm.propagate_pose_covariance(covariance, np.eye(4), yaw_transform(0.0, (1.0, 0.0, 0.0)))

@@ -1,4 +1,4 @@
-"""Cost layer <-> OccupancyGrid (nav2 values) and <-> grid_map_msgs/GridMap (grid_map's index order)."""
+"""Cost layer <-> OccupancyGrid (nav2 values) and <-> grid_map_msgs/GridMap (grid_map order)."""
 
 from __future__ import annotations
 
@@ -114,7 +114,7 @@ def test_grid_map_row_major_and_circular_start_index():
         [12, 2, 11, 1, 10, 0], [_dim("row_index", 3, 6), _dim("column_index", 2, 2)]
     )
     np.testing.assert_array_equal(rm.grid_map_message_to_grid(row_major)[0]["v"], expected)
-    # Buffer start (1, 0): logical i = 0 is stored at buffer row 1, so buffer rows are rotated by one.
+    # Buffer start (1, 0): logical i = 0 is stored at buffer row 1 (rows rotated by one).
     buffer = np.array([[12, 2], [11, 1], [10, 0]], np.float32)  # logical (i, j)
     rotated = np.roll(buffer, 1, axis=0)
     message = _grid_map_message(
@@ -126,7 +126,8 @@ def test_grid_map_row_major_and_circular_start_index():
 
 
 def test_off_lattice_and_rotated_maps_are_refused():
-    # nav2 maps often have their corner at whole metres: cell centres then sit half a cell off our lattice.
+    # nav2 maps often have their corner at whole metres: their cell centres then sit half a
+    # cell off our lattice.
     origin = SimpleNamespace(
         position=SimpleNamespace(x=-10.0, y=-10.0, z=0.0),
         orientation=SimpleNamespace(x=0.0, y=0.0, z=0.0, w=1.0),

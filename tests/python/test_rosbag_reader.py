@@ -1,4 +1,4 @@
-"""Reading sensor bags into Frames: round trips, synchronisation, header stamps, topics, bad bags."""
+"""Sensor bags into Frames: round trips, synchronisation, header stamps, topics, bad bags."""
 
 from __future__ import annotations
 
@@ -102,7 +102,7 @@ def test_a_ros2_storage_file_path_opens_its_folder(tmp_path):
 
 
 def test_pairing_rules():
-    # Clouds at 0.0, 0.1, 0.2; images at 0.01, 0.12 (both near cloud 0.1?) and 0.5 (too far from any).
+    # Clouds at 0.0, 0.1, 0.2; images at 0.02, 0.09 and 0.5 (too far from any cloud).
     plan = pair_by_stamp([0.0, 0.1, 0.2], [0.02, 0.09, 0.5], tolerance=0.05)
     assert [(p.stamp, p.cloud, p.image) for p in plan] == [
         (0.0, 0, 0),
@@ -169,7 +169,8 @@ def test_topic_errors_list_the_bags_topics(tmp_path):
     path = write_sensor_bag(tmp_path / "d.bag", drive(2))
     with pytest.raises(
         KeyError,
-        match=r"no topic '/velodyne_points'.*/os1_cloud_node/points \(sensor_msgs/msg/PointCloud2\)",
+        match=r"(?s)no topic '/velodyne_points'.*"
+        r"/os1_cloud_node/points \(sensor_msgs/msg/PointCloud2\)",
     ):
         RosbagSequence(path, cloud_topic="/velodyne_points")
     with pytest.raises(ValueError, match="has type sensor_msgs/msg/Image, expected"):

@@ -1,4 +1,4 @@
-"""Frames from ROS bags: ROS 1 `.bag`, ROS 2 bag folders (`.db3` or `.mcap`), via rosbags' AnyReader.
+"""Frames from ROS bags: ROS 1 `.bag`, ROS 2 bag folders (`.db3`, `.mcap`), via rosbags' AnyReader.
 
 A first pass reads the small messages (TF, /tf_static once, odometry, camera info) and the header
 stamps of clouds and images; each cloud is paired with the nearest image within `sync_tolerance`
@@ -39,7 +39,7 @@ class _Planned:
 def pair_by_stamp(
     cloud_stamps: list[float], image_stamps: list[float], tolerance: float
 ) -> list[_Planned]:
-    """Pair each cloud with the nearest image within `tolerance` s (nearest pairs win); sort by stamp."""
+    """Pair each cloud with its nearest image within `tolerance` s; the plan is sorted by stamp."""
     order = sorted(range(len(image_stamps)), key=image_stamps.__getitem__)
     sorted_images = [image_stamps[i] for i in order]
     candidates = []

@@ -28,7 +28,7 @@ def check_output_folder(folder: Path) -> None:
 
 
 def _fsync_tree(path: Path) -> None:
-    """fsync a file, or every file and folder below a folder, so the rename publishes durable bytes."""
+    """fsync a file, or everything below a folder, so that the rename publishes durable bytes."""
     paths = [path] if path.is_file() else [p for p in path.rglob("*")] + [path]
     for item in paths:
         flags = os.O_RDONLY | (getattr(os, "O_DIRECTORY", 0) if item.is_dir() else 0)
@@ -51,7 +51,7 @@ def _fsync_folder(folder: Path) -> None:
 
 
 def _publish(temp: Path, target: Path) -> None:
-    """Move the finished `temp` onto `target`; an old folder at `target` is swapped out, then removed."""
+    """Move the finished `temp` onto `target`; an old folder there is swapped out, then removed."""
     if temp.is_dir() and target.exists():
         # os.replace cannot replace a non-empty folder: move the old one aside first.
         aside = Path(tempfile.mkdtemp(dir=target.parent, prefix=f".{target.name}.old-"))

@@ -29,9 +29,16 @@ POSE_TYPES = ("nav_msgs/msg/Odometry", "geometry_msgs/msg/PoseWithCovarianceStam
 TF_TYPES = ("tf2_msgs/msg/TFMessage", "tf/msg/tfMessage")
 
 
+class MissingTopicError(KeyError):
+    """A requested topic is not in the bag; the message lists the bag's topics, one per line."""
+
+    def __str__(self) -> str:  # KeyError would show the repr, with the newlines escaped
+        return str(self.args[0])
+
+
 @contextlib.contextmanager
 def open_bag(path: str | os.PathLike[str]) -> Iterator[Any]:
-    """An open rosbags AnyReader for a ROS 1 .bag file or a ROS 2 bag folder (or a file inside it)."""
+    """An open rosbags AnyReader for a ROS 1 .bag file or a ROS 2 bag folder (or a file in it)."""
     require_rosbags()
     from rosbags.highlevel import AnyReader
 
@@ -87,7 +94,7 @@ def describe_topics(topics: dict[str, str]) -> str:
 
 @dataclass
 class SelectedTopics:
-    """The topics a RosbagSequence reads; None where the bag has none of that kind (or it is off)."""
+    """The topics a RosbagSequence reads; None where the bag has none of the kind (or it is off)."""
 
     cloud: str | None
     image: str | None
@@ -103,7 +110,7 @@ def _select(
         return None  # switched off by the caller
     if requested is not None:
         if requested not in topics:
-            raise KeyError(
+            raise MissingTopicError(
                 f"bag {path} has no topic {requested!r} ({argument}); its topics are:\n"
                 f"{describe_topics(topics)}"
             )

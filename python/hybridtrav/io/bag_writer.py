@@ -25,7 +25,7 @@ GRID_MAP_TYPE = "grid_map_msgs/msg/GridMap"
 
 
 class CostMapBagWriter:
-    """Write cost maps frame by frame; use as a context manager (commit on success, discard on error).
+    """Write cost maps frame by frame; a context manager (commits on success, discards on error).
 
     `cost_layer` becomes the OccupancyGrid (nav2 cost conventions); `grid_map_layers` (default: all
     layers) go into the GridMap message, in grid_map's own index convention.
@@ -130,7 +130,7 @@ class CostMapBagWriter:
 
 
 def write_cost_map_bag(path: str | os.PathLike[str], grids: Any, **options: Any) -> Path:
-    """Write an iterable of (GridMap, stamp) pairs to a bag at `path`; options as CostMapBagWriter."""
+    """Write (GridMap, stamp) pairs to a bag at `path`; `options` as for CostMapBagWriter."""
     with CostMapBagWriter(path, **options) as writer:
         for grid, stamp in grids:
             writer.write(grid, stamp)

@@ -58,7 +58,7 @@ def _check_thresholds(occupied_thresh: float, free_thresh: float, mode: str) -> 
 def _occupancy_to_pixels(v: np.ndarray, mode: str, occupied: float, free: float) -> np.ndarray:
     """Image pixels (before negation) that map_server reads back as the intended values."""
     if mode == "trinary":
-        # 205 is map_saver's unknown grey; use the middle grey when the thresholds would read it as free.
+        # 205 is map_saver's unknown grey; use mid-grey where the thresholds would read 205 as free.
         unknown = (
             205
             if free <= 1 - 205 / 255 <= occupied

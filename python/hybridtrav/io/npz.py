@@ -48,7 +48,7 @@ def save_grid_npz(
     layers: list[str] | None = None,
     compress: bool = True,
 ) -> Path:
-    """Write `layers` (default all) of `grid` with its geometry to `path` atomically; returns the path."""
+    """Write `layers` (default: all) of `grid` and its geometry to `path` atomically."""
     names = list(grid.layers if layers is None else layers)
     for name in names:
         if name not in grid:
@@ -75,7 +75,7 @@ def save_grid_npz(
 
 
 def load_grid_npz(path: str | os.PathLike[str]) -> LoadedGrid:
-    """Rebuild the GridMap saved by `save_grid_npz`; ValueError naming the problem for a bad file."""
+    """Rebuild the GridMap saved by `save_grid_npz`; ValueError naming the problem if bad."""
     from hybridtrav import GridMap
 
     path = Path(path)

@@ -19,7 +19,7 @@ from hybridtrav.io.ros_common import MessageFactory, header_stamp, make_header
 
 @dataclass(frozen=True)
 class StampedTransform:
-    """`matrix` = T_parent_child at `stamp` seconds (from a TF entry, Odometry or a pose message)."""
+    """`matrix` = T_parent_child at `stamp` seconds (from a TF entry, Odometry or a pose)."""
 
     parent: str
     child: str
@@ -140,7 +140,7 @@ def transforms_to_tf_message(factory: MessageFactory, transforms: list[StampedTr
 
 
 def pose_message_to_transform(message: Any) -> tuple[StampedTransform, np.ndarray]:
-    """(T_parent_child, 6x6 covariance) of a nav_msgs/Odometry or geometry_msgs/PoseWithCovarianceStamped.
+    """(T_parent_child, 6x6 covariance) of an Odometry or a PoseWithCovarianceStamped message.
 
     The child frame of a PoseWithCovarianceStamped is not named in the message; it is returned as
     '' and the caller names it (the robot's body frame).
@@ -161,7 +161,7 @@ def pose_message_to_transform(message: Any) -> tuple[StampedTransform, np.ndarra
 def odometry_message(
     factory: MessageFactory, transform: StampedTransform, covariance: np.ndarray | None = None
 ) -> Any:
-    """A nav_msgs/Odometry with pose T_parent_child, its covariance (zeros if None) and zero twist."""
+    """A nav_msgs/Odometry with pose T_parent_child, covariance (zeros if None), zero twist."""
     cov = np.zeros((6, 6)) if covariance is None else check_covariance(covariance, "covariance")
     zero = factory.make("geometry_msgs/msg/Vector3", x=0.0, y=0.0, z=0.0)
     twist = factory.make("geometry_msgs/msg/Twist", linear=zero, angular=zero)

@@ -30,7 +30,6 @@ IMAGE_ENCODINGS = {
 }
 
 
-
 def image_to_numpy(message: Any) -> np.ndarray:
     """Pixels of a sensor_msgs/Image as (H, W) or (H, W, C), channel order as in its encoding."""
     encoding = message.encoding
@@ -57,7 +56,7 @@ def image_to_numpy(message: Any) -> np.ndarray:
 
 
 def image_to_rgb(message: Any) -> np.ndarray:
-    """(H, W, 3) uint8 RGB of an rgb8/bgr8/rgba8/bgra8/mono8 Image (mono is repeated on 3 channels)."""
+    """(H, W, 3) uint8 RGB of an rgb8/bgr8/rgba8/bgra8/mono8 Image (mono repeated 3 times)."""
     pixels = image_to_numpy(message)
     converters = {
         "rgb8": lambda p: p,
@@ -69,7 +68,8 @@ def image_to_rgb(message: Any) -> np.ndarray:
     }
     if message.encoding not in converters:
         raise ValueError(
-            f"image encoding {message.encoding!r} is not a colour image; expected one of {sorted(converters)}"
+            f"image encoding {message.encoding!r} is not a colour image; "
+            f"expected one of {sorted(converters)}"
         )
     return np.ascontiguousarray(converters[message.encoding](pixels))
 
@@ -91,7 +91,8 @@ def numpy_to_image(
         or pixels.dtype != np.dtype(code)
     ):
         raise ValueError(
-            f"encoding {encoding} needs {'(H, W)' if channels == 1 else f'(H, W, {channels})'} {np.dtype(code)}, "
+            f"encoding {encoding} needs {'(H, W)' if channels == 1 else f'(H, W, {channels})'} "
+            f"{np.dtype(code)}, "
             f"got {pixels.shape} {pixels.dtype}"
         )
     little = np.ascontiguousarray(pixels.astype(np.dtype("<" + code)))
@@ -130,7 +131,7 @@ def compressed_image_to_rgb(message: Any) -> np.ndarray:
 def rgb_to_compressed_image(
     factory: MessageFactory, rgb: np.ndarray, frame_id: str, stamp: float, fmt: str = "png"
 ) -> Any:
-    """A sensor_msgs/CompressedImage of an (H, W, 3) uint8 RGB image ('png' is lossless, or 'jpeg')."""
+    """A sensor_msgs/CompressedImage of (H, W, 3) uint8 RGB ('png', lossless, or 'jpeg')."""
     import cv2
 
     if fmt not in ("png", "jpeg"):
@@ -149,7 +150,7 @@ def rgb_to_compressed_image(
 
 
 class CameraIntrinsics(NamedTuple):
-    """Pinhole intrinsics of a CameraInfo: K (3x3), plumb-bob distortion (5,), width, height, frame."""
+    """Pinhole intrinsics of a CameraInfo: K (3x3), plumb-bob distortion (5,), size, frame."""
 
     K: np.ndarray
     distortion: np.ndarray
@@ -159,7 +160,7 @@ class CameraIntrinsics(NamedTuple):
 
 
 def camera_info_to_intrinsics(message: Any) -> CameraIntrinsics:
-    """K, distortion (k1, k2, p1, p2, k3), width and height of a sensor_msgs/CameraInfo (ROS 1 or 2)."""
+    """K, distortion (k1, k2, p1, p2, k3), width, height of a CameraInfo (ROS 1 or ROS 2)."""
     K = np.asarray(field(message, "k", "K"), dtype=np.float64).reshape(3, 3).copy()
     d = np.asarray(field(message, "d", "D"), dtype=np.float64).reshape(-1)
     model = message.distortion_model
@@ -167,7 +168,8 @@ def camera_info_to_intrinsics(message: Any) -> CameraIntrinsics:
         raise ValueError(f"camera distortion model {model!r} is not supported; use plumb_bob")
     if d.size > 5 and np.any(d[5:] != 0):
         raise ValueError(
-            f"camera has {d.size} distortion coefficients with k4..k6 set; only plumb_bob (5) is supported"
+            f"camera has {d.size} distortion coefficients with k4..k6 set; "
+            "only plumb_bob (5) is supported"
         )
     if int(getattr(message, "binning_x", 0)) > 1 or int(getattr(message, "binning_y", 0)) > 1:
         raise ValueError("CameraInfo with binning > 1 is not supported")
@@ -197,7 +199,7 @@ def camera_info_message(
     frame_id: str,
     stamp: float,
 ) -> Any:
-    """A plumb_bob sensor_msgs/CameraInfo (R = identity, P = [K | 0], full-image ROI, no binning)."""
+    """A plumb_bob CameraInfo (R = identity, P = [K | 0], full-image ROI, no binning)."""
     K = np.asarray(K, dtype=np.float64).reshape(3, 3)
     P = np.hstack([K, np.zeros((3, 1))])
     names = ("D", "K", "R", "P") if factory.ros1 else ("d", "k", "r", "p")

@@ -85,13 +85,14 @@ def grid_to_occupancy_grid(
 def _grid_from_cell00(
     resolution: float, cols: int, rows: int, x0: float, y0: float, what: str
 ) -> Any:
-    """A GridMap whose cell (0, 0) has centre (x0, y0); ValueError when that is off hybridtrav's lattice."""
+    """A GridMap whose cell (0, 0) has centre (x0, y0); ValueError if off hybridtrav's lattice."""
     from hybridtrav import GridMap
 
     kx, ky = x0 / resolution, y0 / resolution
     if abs(kx - round(kx)) > 1e-3 or abs(ky - round(ky)) > 1e-3:
         raise ValueError(
-            f"{what}: cell centres ({x0}, {y0}) are not on hybridtrav's lattice of multiples of the resolution "
+            f"{what}: cell centres ({x0}, {y0}) are not on hybridtrav's lattice of multiples "
+            f"of the resolution "
             f"{resolution}; shift the map by a fraction of a cell before converting"
         )
     kx, ky = round(kx), round(ky)

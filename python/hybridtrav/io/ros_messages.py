@@ -6,14 +6,17 @@ attributes (rosbags dataclasses, rospy, rclpy), and writing goes through a `Mess
 implementations live in small modules by topic (ros_common, ros_pointcloud, ros_image,
 ros_geometry, ros_maps); import them from here.
 
-- stamps and headers: `stamp_to_seconds`, `header_stamp`, `make_header`, `MessageFactory`, `RosbagsFactory`
+- stamps and headers: `stamp_to_seconds`, `header_stamp`, `make_header`, `MessageFactory`,
+  `RosbagsFactory`
 - sensors: `pointcloud2_to_points` / `points_to_pointcloud2`, `image_to_numpy`, `image_to_rgb` /
-  `numpy_to_image`, `compressed_image_to_rgb` / `rgb_to_compressed_image`, `camera_info_to_intrinsics`,
+  `numpy_to_image`, `compressed_image_to_rgb` / `rgb_to_compressed_image`,
+  `camera_info_to_intrinsics`,
   `camera_info_to_calibration`, `camera_info_message`
 - poses: `transform_to_matrix`, `pose_to_matrix`, `matrix_to_transform`, `matrix_to_pose`,
   `tf_message_to_transforms` / `transforms_to_tf_message`, `pose_message_to_transform` (Odometry,
   PoseWithCovarianceStamped -> 4x4 + 6x6), `odometry_message`, `propagate_pose_covariance`
-- maps: `cost_to_occupancy` / `occupancy_to_cost`, `grid_to_occupancy_grid` / `occupancy_grid_to_grid`,
+- maps: `cost_to_occupancy` / `occupancy_to_cost`, `grid_to_occupancy_grid` /
+  `occupancy_grid_to_grid`,
   `grid_to_grid_map_message` / `grid_map_message_to_grid`
 """
 

@@ -18,9 +18,10 @@ from hybridtrav.io.ros_common import MessageFactory, byte_array, make_header
 _POINT_FIELD_TYPES = {1: "i1", 2: "u1", 3: "i2", 4: "u2", 5: "i4", 6: "u4", 7: "f4", 8: "f8"}
 _TIME_FIELDS = ("t", "time", "timestamp", "time_stamp", "offset_time")
 
+
 @dataclass
 class PointCloud:
-    """A cloud as hybridtrav uses it: (N, 3) float32 xyz, optional (N,) intensity and per-point time.
+    """A cloud as hybridtrav uses it: (N, 3) float32 xyz, optional (N,) intensity and time.
 
     `time` holds the values of the cloud's time field as float64 in the field's own unit (Ouster
     `t` is nanoseconds since the scan start, Velodyne `time` seconds); `time_field` names it.
@@ -33,7 +34,7 @@ class PointCloud:
 
 
 def pointcloud2_to_structured(message: Any) -> np.ndarray:
-    """All points of a PointCloud2 as a 1-D structured array (native byte order, padding removed)."""
+    """All points of a PointCloud2 as a 1-D structured array (native byte order, no padding)."""
     height, width, step, row_step = (
         int(message.height),
         int(message.width),
@@ -58,7 +59,8 @@ def pointcloud2_to_structured(message: Any) -> np.ndarray:
     data = byte_array(message.data, "PointCloud2.data")
     if data.size < height * row_step:
         raise ValueError(
-            f"PointCloud2 data has {data.size} bytes, expected height * row_step = {height * row_step}"
+            f"PointCloud2 data has {data.size} bytes, "
+            f"expected height * row_step = {height * row_step}"
         )
     rows = data[: height * row_step].reshape(height, row_step)[:, : width * step]
     points = np.frombuffer(np.ascontiguousarray(rows).tobytes(), dtype=dtype)
@@ -66,7 +68,7 @@ def pointcloud2_to_structured(message: Any) -> np.ndarray:
 
 
 def pointcloud2_to_points(message: Any) -> PointCloud:
-    """xyz (float32), intensity and time of a PointCloud2; points with a NaN/inf coordinate are dropped."""
+    """xyz (float32), intensity and time of a PointCloud2; points with NaN/inf are dropped."""
     points = pointcloud2_to_structured(message)
     names = points.dtype.names or ()
     missing = [axis for axis in "xyz" if axis not in names]

@@ -60,7 +60,7 @@ def require_rosbags() -> None:
 
 @functools.lru_cache(maxsize=2)
 def typestore_for(ros1: bool) -> Any:
-    """The rosbags typestore for ROS 1 (Noetic) or ROS 2 (latest), with grid_map_msgs (and tf2_msgs)."""
+    """The rosbags typestore of ROS 1 (Noetic) or ROS 2 (latest), with grid_map_msgs added."""
     require_rosbags()
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 

@@ -44,7 +44,7 @@ def write_sensor_bag(
     T_body_lidar: np.ndarray | None = None,
     storage: str | None = None,
 ) -> Path:
-    """Write `frames` to a ROS 1 `.bag` (path ends in .bag) or ROS 2 folder (storage 'mcap'/'sqlite3')."""
+    """Write `frames` to a ROS 1 `.bag` file, or a ROS 2 folder (storage 'mcap' or 'sqlite3')."""
     require_rosbags()
     layout = layout or SensorBagLayout()
     if layout.pose_as not in ("odometry", "tf") or layout.image_format not in (

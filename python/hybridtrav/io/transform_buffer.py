@@ -24,7 +24,7 @@ class TransformError(LookupError):
 
 
 def interpolate_transform(a: np.ndarray, b: np.ndarray, fraction: float) -> np.ndarray:
-    """Rigid transform `fraction` of the way from `a` (0) to `b` (1): lerp translation, slerp rotation."""
+    """The rigid transform `fraction` of the way from `a` (0) to `b` (1): lerp + slerp."""
     qa, qb = rotation_to_quaternion(a[:3, :3]), rotation_to_quaternion(b[:3, :3])
     dot = float(np.dot(qa, qb))
     if dot < 0.0:  # take the short way round
@@ -75,7 +75,8 @@ class _Edge:
         if abs(self.stamps[nearest] - stamp) <= tolerance:
             return self.matrices[nearest]
         raise TransformError(
-            f"no transform {self.parent} -> {child} at t={stamp:.6f} s: known from {self.stamps[0]:.6f} "
+            f"no transform {self.parent} -> {child} at t={stamp:.6f} s: known from "
+            f"{self.stamps[0]:.6f} "
             f"to {self.stamps[-1]:.6f} s (tolerance {tolerance} s)"
         )
 
@@ -104,7 +105,8 @@ class TransformBuffer:
         edge = self._edges.get(child)
         if edge is not None and edge.parent != parent:
             raise ValueError(
-                f"frame {child!r} already has parent {edge.parent!r}; cannot also be a child of {parent!r}"
+                f"frame {child!r} already has parent {edge.parent!r}; "
+                f"cannot also be a child of {parent!r}"
             )
         if edge is None:
             edge = self._edges[child] = _Edge(parent, static)
