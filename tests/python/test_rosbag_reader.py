@@ -222,3 +222,31 @@ def test_missing_and_corrupt_bags(tmp_path):
         damaged.write_bytes(data[: len(data) // 3])
         with pytest.raises(ValueError, match="cannot read bag"):
             list(RosbagSequence(path))
+
+
+def test_failed_sensor_bag_leaves_earlier_bag_intact(tmp_path):
+    path = write_sensor_bag(tmp_path / "d", drive(2))
+    before = {p.name: p.read_bytes() for p in path.iterdir()}
+
+    def frames_then_failure():
+        yield from drive(2)
+        raise RuntimeError("source broke")
+
+    with pytest.raises(RuntimeError, match="source broke"):
+        write_sensor_bag(tmp_path / "d", frames_then_failure())
+    assert {p.name: p.read_bytes() for p in path.iterdir()} == before
+    assert [p.name for p in tmp_path.iterdir()] == ["d"]
+    with pytest.raises(ValueError, match="ends in .bag"):
+        write_sensor_bag(tmp_path / "x.bag", drive(1), storage="mcap")
+
+
+def test_image_only_frames_use_the_body_pose(tmp_path):
+    frames = drive(2)
+    path = write_sensor_bag(tmp_path / "d.bag", frames, T_body_lidar=T_BODY_LIDAR)
+    got = list(RosbagSequence(path, cloud_topic=""))
+    for expected, frame in zip(frames, got):
+        T_map_body = expected.T_map_lidar @ np.linalg.inv(T_BODY_LIDAR)
+        np.testing.assert_allclose(frame.T_map_lidar, T_map_body, atol=1e-12)
+        np.testing.assert_allclose(
+            frame.camera.T_camera_lidar, T_CAMERA_LIDAR @ np.linalg.inv(T_BODY_LIDAR), atol=1e-12
+        )

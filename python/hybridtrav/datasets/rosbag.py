@@ -67,7 +67,8 @@ class RosbagSequence:
     `map_frame` defaults to the pose topic's parent frame, or the root of the TF tree above the
     LIDAR; `body_frame` names the child of a PoseWithCovarianceStamped (Odometry names its own).
     Frames whose pose cannot be looked up (before the first pose message, say) are skipped with a
-    warning and counted in `skipped`.
+    warning and counted in `skipped`. `T_map_lidar` is the pose of the clouds' frame; when no cloud
+    topic is read, of the body frame (so image-only bags give T_map_body and T_camera_body).
     """
 
     def __init__(
@@ -107,6 +108,7 @@ class RosbagSequence:
     def __iter__(self) -> Iterator[Frame]:
         wanted = {p.cloud: i for i, p in enumerate(self._plan) if p.cloud is not None}
         wanted_images = {p.image: i for i, p in enumerate(self._plan) if p.image is not None}
+        self.skipped = 0
         parts: dict[int, dict[str, Any]] = {}
         next_index, emitted = 0, 0
         topics = [t for t in (self.selected.cloud, self.selected.image) if t]

@@ -56,6 +56,11 @@ def write_sensor_bag(
     path = Path(path)
     ros1 = path.suffix == ".bag"
     storage = storage or ("ros1" if ros1 else "mcap")
+    if ros1 != (storage == "ros1"):
+        raise ValueError(
+            f"a ROS 1 bag path ends in .bag and a ROS 2 bag folder does not; got {path} "
+            f"with storage {storage!r}"
+        )
     T_body_lidar = check_rigid_transform(
         np.eye(4) if T_body_lidar is None else T_body_lidar, "T_body_lidar"
     )
