@@ -250,3 +250,54 @@ def test_image_only_frames_use_the_body_pose(tmp_path):
         np.testing.assert_allclose(
             frame.camera.T_camera_lidar, T_CAMERA_LIDAR @ np.linalg.inv(T_BODY_LIDAR), atol=1e-12
         )
+
+
+def test_pose_with_covariance_stamped_names_its_body_frame(tmp_path):
+    factory = factory_for(False)
+    store = factory.typestore
+    from rosbags.rosbag2 import Writer
+
+    body_cov = np.diag([0.04, 0.04, 0.01, 0.001, 0.001, 0.01])
+    lever = np.eye(4)
+    lever[0, 3] = 1.0  # the LIDAR is 1 m ahead of the body
+    path = tmp_path / "pwcs"
+    with Writer(path, version=9) as writer:
+        connections: dict = {}
+
+        def put(topic, message, stamp):
+            if topic not in connections:
+                connections[topic] = writer.add_connection(
+                    topic, message.__msgtype__, typestore=store
+                )
+            writer.write(
+                connections[topic],
+                int(stamp * 1e9),
+                store.serialize_cdr(message, message.__msgtype__),
+            )
+
+        static = rm.StampedTransform("robot", "lidar", 0.0, lever)
+        put("/tf_static", rm.transforms_to_tf_message(factory, [static]), 0.0)
+        for i, stamp in enumerate([1.0, 1.1]):
+            pose_msg = factory.make(
+                "geometry_msgs/msg/PoseWithCovarianceStamped",
+                header=rm.make_header(factory, "world", stamp),
+                pose=factory.make(
+                    "geometry_msgs/msg/PoseWithCovariance",
+                    pose=rm.matrix_to_pose(factory, pose(i)),
+                    covariance=body_cov.reshape(-1).copy(),
+                ),
+            )
+            put("/pose", pose_msg, stamp)
+            cloud = rm.points_to_pointcloud2(factory, np.zeros((1, 3), np.float32), "lidar", stamp)
+            put("/points", cloud, stamp)
+    sequence = RosbagSequence(path, body_frame="robot")
+    assert sequence.map_frame == "world"
+    first = next(iter(sequence))
+    np.testing.assert_allclose(first.T_map_lidar, pose(0) @ lever, atol=1e-12)
+    # A point 1 m ahead: yaw (variance 0.01) moves it along +y, pitch (0.001) along -z.
+    expected = body_cov.copy()
+    expected[1, 1] += 0.01
+    expected[1, 5] = expected[5, 1] = 0.01
+    expected[2, 2] += 0.001
+    expected[2, 4] = expected[4, 2] = -0.001
+    np.testing.assert_allclose(first.pose_covariance, expected, atol=1e-15)

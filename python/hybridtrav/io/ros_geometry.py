@@ -139,21 +139,26 @@ def transforms_to_tf_message(factory: MessageFactory, transforms: list[StampedTr
     return factory.make("tf2_msgs/msg/TFMessage", transforms=entries)
 
 
+def pose_with_covariance_to_matrix(pose_with_covariance: Any) -> tuple[np.ndarray, np.ndarray]:
+    """(4x4 pose, 6x6 covariance) of a geometry_msgs/PoseWithCovariance (checked: symmetric, PSD)."""
+    covariance = covariance_to_matrix(pose_with_covariance.covariance)
+    return pose_to_matrix(pose_with_covariance.pose), check_covariance(
+        covariance, "pose covariance"
+    )
+
+
 def pose_message_to_transform(message: Any) -> tuple[StampedTransform, np.ndarray]:
     """(T_parent_child, 6x6 covariance) of an Odometry or a PoseWithCovarianceStamped message.
 
     The child frame of a PoseWithCovarianceStamped is not named in the message; it is returned as
     '' and the caller names it (the robot's body frame).
     """
-    pose_with_covariance = message.pose
-    covariance = check_covariance(
-        covariance_to_matrix(pose_with_covariance.covariance), "pose covariance"
-    )
+    matrix, covariance = pose_with_covariance_to_matrix(message.pose)
     transform = StampedTransform(
         parent=message.header.frame_id.lstrip("/"),
         child=getattr(message, "child_frame_id", "").lstrip("/"),
         stamp=header_stamp(message),
-        matrix=pose_to_matrix(pose_with_covariance.pose),
+        matrix=matrix,
     )
     return transform, covariance
 

@@ -192,6 +192,12 @@ def _grid_map_layer(array: Any, nx: int, ny: int, start: tuple[int, int], name: 
     if values.size < nx * ny:
         raise ValueError(f"grid_map layer '{name}' has {values.size} values for {nx} x {ny} cells")
     order = "F" if dims[0].label == "column_index" else "C"
+    sizes = (int(dims[0].size), int(dims[1].size))
+    if sizes != ((ny, nx) if order == "F" else (nx, ny)):
+        raise ValueError(
+            f"grid_map layer '{name}': layout sizes {sizes} do not match the map's "
+            f"{nx} x {ny} cells (length / resolution)"
+        )
     buffer = values[: nx * ny].reshape((nx, ny), order=order)  # grid_map (i along -x, j along -y)
     logical = np.roll(buffer, shift=(-start[0], -start[1]), axis=(0, 1))
     return np.ascontiguousarray(logical.T[::-1, ::-1])
