@@ -6,6 +6,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 pytest.importorskip("rosbags")
 
@@ -151,3 +153,35 @@ def test_off_lattice_and_rotated_maps_are_refused():
 def test_missing_layer_is_a_key_error(factory):
     with pytest.raises(KeyError, match="no layer 'fused_cost'"):
         rm.grid_to_occupancy_grid(factory, numbered_grid(), "fused_cost", "map", 0.0)
+
+
+def test_grid_map_layout_sizes_must_match_the_geometry():
+    dims = [_dim("column_index", 3, 6), _dim("row_index", 2, 2)]  # swapped sizes
+    with pytest.raises(ValueError, match=r"layout sizes \(3, 2\) do not match"):
+        rm.grid_map_message_to_grid(_grid_map_message([12, 11, 10, 2, 1, 0], dims))
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    rows=st.integers(1, 7),
+    cols=st.integers(1, 7),
+    resolution=st.sampled_from([0.05, 0.1, 0.25, 1.0]),
+    cx=st.floats(-1e4, 1e4),
+    cy=st.floats(-1e4, 1e4),
+    ros1=st.booleans(),
+)
+def test_random_maps_roundtrip_exactly(rows, cols, resolution, cx, cy, ros1):
+    factory = factory_for(ros1)
+    grid = GridMap(
+        length=(cols * resolution, rows * resolution), resolution=resolution, center=(cx, cy)
+    )
+    grid.add_layer("fused_cost")
+    values = (np.arange(rows * cols, dtype=np.float32).reshape(rows, cols) % 101) / 100
+    grid["fused_cost"] = values
+    back, _, _ = rm.grid_map_message_to_grid(rm.grid_to_grid_map_message(factory, grid, "map", 1.0))
+    assert back.origin_index == grid.origin_index and back.shape == grid.shape
+    np.testing.assert_array_equal(back["fused_cost"], values)
+    message = rm.grid_to_occupancy_grid(factory, grid, "fused_cost", "map", 1.0)
+    occupancy, _, _ = rm.occupancy_grid_to_grid(message, "cost")
+    assert occupancy.origin_index == grid.origin_index
+    np.testing.assert_array_equal(occupancy["cost"], values)
