@@ -140,7 +140,7 @@ def transforms_to_tf_message(factory: MessageFactory, transforms: list[StampedTr
 
 
 def pose_with_covariance_to_matrix(pose_with_covariance: Any) -> tuple[np.ndarray, np.ndarray]:
-    """(4x4 pose, 6x6 covariance) of a geometry_msgs/PoseWithCovariance (checked: symmetric, PSD)."""
+    """(4x4 pose, 6x6 covariance) of a geometry_msgs/PoseWithCovariance (covariance checked)."""
     covariance = covariance_to_matrix(pose_with_covariance.covariance)
     return pose_to_matrix(pose_with_covariance.pose), check_covariance(
         covariance, "pose covariance"
