@@ -19,6 +19,8 @@ _LAZY_EXPORTS: dict[str, str] = {
     "PinholeCamera": "hybridtrav._core",
     "SemanticProjector": "hybridtrav.semantic_projector",
     "fuse_costs": "hybridtrav.fusion",
+    "Frame": "hybridtrav.frame",
+    "CameraCalibration": "hybridtrav.frame",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]
