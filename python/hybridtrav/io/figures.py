@@ -9,8 +9,6 @@ Files are written atomically.
 from __future__ import annotations
 
 import io
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional, Sequence
@@ -18,6 +16,7 @@ from typing import Optional, Sequence
 import numpy as np
 
 from hybridtrav import ontology
+from hybridtrav.io.atomic import atomic_write
 
 
 @dataclass
@@ -29,16 +28,10 @@ class CostMapView:
     extent: tuple[float, float, float, float]
 
 
-def _atomic_write_bytes(path: Path, data: bytes) -> None:
+def _write_bytes(path: Path, data: bytes) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_write(path, "wb") as handle:
+        handle.write(data)
 
 
 def cost_colormap():
@@ -97,7 +90,7 @@ def render_frame(
     fig.savefig(buffer, format="png")
     plt.close(fig)
     out_path = Path(out_path)
-    _atomic_write_bytes(out_path, buffer.getvalue())
+    _write_bytes(out_path, buffer.getvalue())
     return out_path
 
 
@@ -112,5 +105,5 @@ def write_animation(frame_paths: Sequence[Path], out_path: Path, fps: float = 5.
     frames[0].save(buffer, format="GIF", save_all=True, append_images=frames[1:],
                    duration=int(1000 / fps), loop=0, optimize=True)
     out_path = Path(out_path)
-    _atomic_write_bytes(out_path, buffer.getvalue())
+    _write_bytes(out_path, buffer.getvalue())
     return out_path
