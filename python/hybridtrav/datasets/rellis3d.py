@@ -157,10 +157,10 @@ def read_ouster_bin(path: str | Path) -> np.ndarray:
     path = Path(path)
     if not path.is_file():
         raise FileNotFoundError(f"scan file not found: {path}")
-    raw = np.fromfile(path, dtype=np.float32)
-    if raw.size % 4:
-        raise ValueError(f"{path}: size {raw.size * 4} bytes is not a multiple of 16 (float32 x, y, z, intensity)")
-    return raw.reshape(-1, 4)
+    size = path.stat().st_size
+    if size % 16:  # checked on bytes: numpy would silently drop a truncated trailing float
+        raise ValueError(f"{path}: size {size} bytes is not a multiple of 16 (float32 x, y, z, intensity)")
+    return np.fromfile(path, dtype=np.float32).reshape(-1, 4)
 
 
 def read_point_labels(path: str | Path) -> np.ndarray:
