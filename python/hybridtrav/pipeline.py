@@ -75,11 +75,12 @@ class Pipeline:
         """Motion update, map move and cloud integration for one frame; returns the time taken."""
         start = time.perf_counter()
         position = frame.T_map_lidar[:3, 3]
-        if frame.pose_covariance is not None and self.last_pose is not None:
-            self.mapper.predict(frame.pose_covariance, frame.stamp)
         self.mapper.move_to(float(position[0]), float(position[1]))
         if frame.points is not None and len(frame.points):
+            # integrate() runs the motion update from the covariance itself, before fusing the scan
             self.mapper.integrate(frame.points, frame.T_map_lidar, frame.pose_covariance, frame.stamp)
+        elif frame.pose_covariance is not None:
+            self.mapper.predict(frame.pose_covariance, frame.stamp)
         self.last_pose, self.last_stamp = frame.T_map_lidar, frame.stamp
         return time.perf_counter() - start
 

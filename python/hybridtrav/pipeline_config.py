@@ -1,10 +1,10 @@
 """The pipeline's configuration: one YAML file (shipped default plus robot presets), validated here.
 
 Sections map to the modules they configure. The module sections (``mapper``, ``geometry``,
-``projection``) are passed on to those modules' own models, which check them; the rest is checked
-here. Load order: the shipped ``config/pipeline/default.yaml``, then the robot preset named by
-``robot`` (its geometry values), then the user's file, then ``HYBRIDTRAV_<SECTION>__<FIELD>``
-environment variables (``HYBRIDTRAV_FUSION__ALPHA=0.7``).
+``projection``) are passed on to those modules' own models, which check them (``geometry`` holds
+overrides of the robot preset named by ``robot``); the rest is checked here. Load order: the
+shipped ``config/pipeline/default.yaml``, then the user's file, then explicit overrides, then
+``HYBRIDTRAV_<SECTION>__<FIELD>`` environment variables (``HYBRIDTRAV_FUSION__ALPHA=0.7``).
 """
 
 from __future__ import annotations
@@ -99,18 +99,11 @@ def load_pipeline_config(
     overrides: Optional[dict[str, Any]] = None,
     use_environment: bool = True,
 ) -> PipelineConfig:
-    """Build the configuration from the shipped defaults, the robot preset, ``path``, ``overrides``
-    and the environment, in that order. Errors name the source and the field."""
+    """Build the configuration from the shipped defaults, ``path``, ``overrides`` and the
+    environment, in that order. Errors name the source and the field."""
     data = load_yaml(preset_path("pipeline", "default"))
     user = load_yaml(path) if path is not None else {}
     env = environment_overrides() if use_environment else {}
-    robot = (env.get("robot") or (overrides or {}).get("robot") or user.get("robot") or data.get("robot"))
-    if robot is not None:
-        try:
-            robot_preset = load_yaml(preset_path("robots", str(robot)))
-        except KeyError as error:
-            raise SettingsError(f"robot: {error.args[0]}") from None
-        data = merge(data, {"geometry": robot_preset})
     for layer in (user, overrides or {}, env):
         data = merge(data, layer)
     try:
