@@ -117,6 +117,8 @@ IntegrationStats ElevationMapper::integrate(const float* xyz, std::size_t n, con
     frame.rot_xy = static_cast<float>(-2.0 * covariance(3, 4));
     frame.rot_xx = static_cast<float>(covariance(4, 4));
     frame.min_variance = static_cast<float>(config_.fusion.min_variance);
+    frame.slope2 = static_cast<float>(config_.fusion.slope_prior * config_.fusion.slope_prior);
+    frame.cell_offset_variance = static_cast<float>(r * r / 6.0);
     frame.gate2 = static_cast<float>(config_.fusion.mahalanobis_threshold * config_.fusion.mahalanobis_threshold);
     frame.filter = PointFilter::for_scan(config_.preprocessing, t.z());
     frame.noise_type = config_.sensor.type;
@@ -149,12 +151,14 @@ IntegrationStats ElevationMapper::integrate(const float* xyz, std::size_t n, con
         stats.rays_cast = accumulation_.ray_ends.size();
         stats.cleared_cells = cleanup_.run(target, sensor, accumulation_.ray_ends);
     }
-    fuse_scan(stamp, stats);
+    fuse_scan(stamp, Eigen::Vector3f(frame.offset.x() * frame.inverse_resolution,
+                                     frame.offset.y() * frame.inverse_resolution, frame.offset.z()),
+              stats);
     ++scan_count_;
     return stats;
 }
 
-std::size_t ElevationMapper::fuse_scan(double stamp, IntegrationStats& stats) {
+std::size_t ElevationMapper::fuse_scan(double stamp, const Eigen::Vector3f& sensor, IntegrationStats& stats) {
     float* elevation = map_.raw_data(kElevation);
     float* variance = map_.raw_data(kVariance);
     float* hvx = map_.raw_data(kHvx);
@@ -168,6 +172,11 @@ std::size_t ElevationMapper::fuse_scan(double stamp, IntegrationStats& stats) {
     const float adopt = 1.0f / (gate2 * static_cast<float>(config_.fusion.multi_height_scans));
     const auto min_h = static_cast<float>(config_.min_horizontal_variance());
     const auto now = static_cast<float>(stamp);
+    const bool see_through = config_.cleanup.enabled;
+    const auto clear_k = static_cast<float>(config_.cleanup.sigma_factor);
+    const auto clear_margin = static_cast<float>(config_.cleanup.height_margin);
+    const auto rows = static_cast<std::uint32_t>(map_.rows()), cols = static_cast<std::uint32_t>(map_.cols());
+    const std::uint32_t start_row = row_offset_[0] / cols, start_col = col_index_[0];
     for (const std::uint32_t i : accumulation_.touched) {
         const ScanCell& c = scan_cells_[i];
         const float h = elevation[i], v = variance[i];
@@ -181,6 +190,14 @@ std::size_t ElevationMapper::fuse_scan(double stamp, IntegrationStats& stats) {
             elevation[i] = h + (v / s) * dz;
             variance[i] = std::clamp(v * c.var / s, min_var, max_var);
             ++stats.fused_cells;
+        } else if (see_through && dz < 0.0f &&
+                   ray_enters_below(i, rows, cols, start_row, start_col, sensor, c.z, h - clear_k * std::sqrt(v) - clear_margin)) {
+            // The ray to this lower point entered the cell below the stored surface: that surface is
+            // gone (the visibility clean-up's rule applied to the ray's own end cell).
+            elevation[i] = c.z;
+            variance[i] = std::clamp(c.var, min_var, max_var);
+            ++stats.cleared_cells;
+            ++stats.initialized_cells;
         } else {
             // Keeps disagreeing: grow the variance so that after multi_height_scans such scans the
             // gate opens and the cell adopts the new height (at least multi_height_noise per scan).
@@ -194,6 +211,19 @@ std::size_t ElevationMapper::fuse_scan(double stamp, IntegrationStats& stats) {
         time[i] = now;
     }
     return accumulation_.touched.size();
+}
+
+bool ElevationMapper::ray_enters_below(std::uint32_t i, std::uint32_t rows, std::uint32_t cols, std::uint32_t start_row,
+                                       std::uint32_t start_col, const Eigen::Vector3f& sensor, float z, float surface) {
+    // Logical cell of buffer offset i, its centre in cells from the map corner.
+    const std::uint32_t buffer_row = i / cols, buffer_col = i % cols;
+    const float cx = static_cast<float>((buffer_col + cols - start_col) % cols) + 0.5f;
+    const float cy = static_cast<float>((buffer_row + rows - start_row) % rows) + 0.5f;
+    const float distance = std::hypot(cx - sensor.x(), cy - sensor.y());
+    // The ray crosses at most sqrt(2) cells of the cell's column before reaching z.
+    const float fraction = std::min(1.0f, 1.41421356f / std::max(distance, 1e-3f));
+    const float entry_height = z + (sensor.z() - z) * fraction;
+    return entry_height < surface;
 }
 
 void ElevationMapper::predict(const Matrix6d& pose_covariance, double stamp) {

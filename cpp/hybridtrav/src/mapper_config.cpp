@@ -38,6 +38,7 @@ void MapperConfig::validate() const {
     non_negative(p.voxel_size, "preprocessing.voxel_size");
 
     const FusionConfig& f = fusion;
+    non_negative(f.slope_prior, "fusion.slope_prior");
     positive(f.min_variance, "fusion.min_variance");
     positive(f.max_variance, "fusion.max_variance");
     if (f.max_variance <= f.min_variance) fail("fusion.max_variance", "> min_variance", f.max_variance);

@@ -21,6 +21,10 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
     const float flt_max = std::numeric_limits<float>::max();
     std::size_t nonfinite = 0, range_rejected = 0, height_rejected = 0, outside = 0, accepted = 0;
     int ray_countdown = 0;
+    // Ray gaps drawn uniformly from [1, 2 stride - 1] (mean: stride) by a tiny LCG: a fixed stride
+    // would pick the same azimuths on every ring of a spinning lidar, i.e. the same 2-D lines.
+    std::uint32_t lcg = 0x9E3779B9u;
+    const auto gap_span = static_cast<std::uint32_t>(2 * f.ray_stride - 1);
 
     for (std::size_t k = 0; k < n; ++k) {
         const float px = xyz[3 * k], py = xyz[3 * k + 1], pz = xyz[3 * k + 2];
@@ -44,7 +48,8 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
         const float cx = (vx + tx) * inv_res;
         const float cy = (vy + ty) * inv_res;
         if (f.ray_stride > 0 && --ray_countdown <= 0) {
-            ray_countdown = f.ray_stride;
+            lcg = lcg * 1664525u + 1013904223u;
+            ray_countdown = 1 + static_cast<int>((lcg >> 8) % gap_span);
             out.ray_ends.emplace_back(cx, cy, z);
         }
         if (!(cx >= 0.0f && cx < cols_f && cy >= 0.0f && cy < rows_f)) {
@@ -56,7 +61,10 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
         const int row = static_cast<int>(cy);
         const float range = std::sqrt(r2);
         const float uz = vz / range;
-        float var = point_height_variance<Type>(f.noise, range, pz, uz) + f.rot_yy * vy * vy +
+        const PointVariance pv = point_variance<Type>(f.noise, range, pz, uz);
+        // On a slope, a horizontal error becomes a height error: slope prior^2 x (point's horizontal
+        // variance + its offset from the cell centre, r^2/6), as a first-order term.
+        float var = pv.vertical + f.slope2 * (pv.horizontal + f.cell_offset_variance) + f.rot_yy * vy * vy +
                     f.rot_xy * vx * vy + f.rot_xx * vx * vx;
         var = std::fmax(var, f.min_variance);
 

@@ -81,7 +81,11 @@ public:
 private:
     void predict_locked(const Matrix6d& pose_covariance);
     void prepare_index_tables();
-    std::size_t fuse_scan(double stamp, IntegrationStats& stats);
+    std::size_t fuse_scan(double stamp, const Eigen::Vector3f& sensor, IntegrationStats& stats);
+    /// True when the ray from `sensor` (cells from the corner; z in m) to height `z` in buffer cell
+    /// `i` enters that cell below `surface`.
+    static bool ray_enters_below(std::uint32_t i, std::uint32_t rows, std::uint32_t cols, std::uint32_t start_row,
+                                 std::uint32_t start_col, const Eigen::Vector3f& sensor, float z, float surface);
 
     MapperConfig config_;
     mutable std::mutex mutex_;

@@ -21,6 +21,8 @@ struct PreprocessingConfig {
 
 /// Measurement fusion: 1-D Kalman filter per cell with a Mahalanobis gate.
 struct FusionConfig {
+    /// Typical terrain slope (rise over run); turns a point's horizontal uncertainty into height variance.
+    double slope_prior = 0.1;
     double min_variance = 1e-6;    ///< m^2; floor of every point and cell variance (no 0/0 with a perfect sensor)
     double max_variance = 1e4;     ///< m^2; ceiling; cells are capped there, never deleted
     double mahalanobis_threshold = 2.5;
@@ -43,7 +45,7 @@ struct CleanupConfig {
     int ray_stride = 16;            ///< one ray per this many accepted points
     double sigma_factor = 3.0;      ///< the surface's lower edge is elevation - sigma_factor * sigma
     double height_margin = 0.05;    ///< m; the ray must pass this far below that edge
-    double end_margin_cells = 2.0;  ///< cells before the ray's end are not checked (noise along the beam)
+    double end_margin_cells = 1.0;  ///< cells before the ray's end are not checked (noise along the beam)
     int block_cells = 8;            ///< coarse block size of the first, cheap pass along each ray
 };
 

@@ -11,6 +11,10 @@
 // the sensor by d x v, whose height part is d_x v_y - d_y v_x; its variance is
 //   S_xx v_y^2 - 2 S_xy v_x v_y + S_yy v_x^2   (S = roll/pitch block of the pose covariance).
 // Yaw does not change heights. Translation uncertainty enters through the motion update instead.
+//
+// Slope term: a cell's height is that of its centre, and a point lands off-centre and off its true
+// position; on terrain of slope g that adds g^2 x (horizontal variance). The slope is not known
+// when the point arrives, so a prior (fusion.slope_prior, per axis) stands in for it.
 
 #include <Eigen/Core>
 #include <cstddef>
@@ -39,6 +43,8 @@ struct ScanFrame {
     const std::uint32_t* col_index = nullptr;   ///< buffer column of logical col c: (c + start_col) % cols
     float rot_yy = 0.0f, rot_xy = 0.0f, rot_xx = 0.0f;  ///< rotation term: rot_yy vy^2 + rot_xy vx vy + rot_xx vx^2
     float min_variance = 0.0f;
+    float slope2 = 0.0f;                ///< squared terrain slope prior (fusion.slope_prior)
+    float cell_offset_variance = 0.0f;  ///< r^2 / 6: horizontal variance of a point's offset from its cell centre
     float gate2 = 6.25f;  ///< squared Mahalanobis threshold
     PointFilter filter;
     SensorNoiseType noise_type = SensorNoiseType::laser;

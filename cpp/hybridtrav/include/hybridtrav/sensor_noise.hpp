@@ -59,10 +59,16 @@ struct NoiseCoefficients {
 
 NoiseCoefficients make_noise_coefficients(const SensorNoiseConfig& config);
 
-/// Height variance of one point. `range` = |p_sensor|, `depth` = p_sensor.z (optical axis; used by
-/// the camera models), `uz` = z component of the unit ray direction in the map frame.
+/// Vertical variance of a point and the trace of its horizontal (x, y) covariance, in the map frame.
+struct PointVariance {
+    float vertical = 0.0f;
+    float horizontal = 0.0f;
+};
+
+/// Variances of one point. `range` = |p_sensor|, `depth` = p_sensor.z (optical axis; used by the
+/// camera models), `uz` = z component of the unit ray direction in the map frame.
 template <SensorNoiseType Type>
-inline float point_height_variance(const NoiseCoefficients& k, float range, float depth, float uz) {
+inline PointVariance point_variance(const NoiseCoefficients& k, float range, float depth, float uz) {
     float along = 0.0f;
     float lateral = 0.0f;
     if constexpr (Type == SensorNoiseType::laser) {
@@ -78,11 +84,12 @@ inline float point_height_variance(const NoiseCoefficients& k, float range, floa
         lateral = k.lateral_per_depth * depth;
     } else {
         (void)k, (void)range, (void)depth, (void)uz;
-        return 0.0f;
+        return {};
     }
     const float along2 = along * along;
     const float lateral2 = lateral * lateral;
-    return lateral2 + (along2 - lateral2) * uz * uz;
+    const float uz2 = uz * uz;
+    return {lateral2 + (along2 - lateral2) * uz2, along2 * (1.0f - uz2) + lateral2 * (1.0f + uz2)};
 }
 
 }  // namespace hybridtrav
