@@ -19,12 +19,19 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
     const std::uint32_t stamp = f.stamp;
     const float gate2 = f.gate2;
     const float flt_max = std::numeric_limits<float>::max();
+    // Local copies: stores into `cells` could alias the frame's floats and force reloads per point.
+    const NoiseCoefficients noise = f.noise;
+    const PointFilter filter = f.filter;
+    const float slope2 = f.slope2, cell_offset_variance = f.cell_offset_variance, min_variance = f.min_variance;
+    const float rot_yy = f.rot_yy, rot_xy = f.rot_xy, rot_xx = f.rot_xx;
+    const std::uint32_t* row_offset = f.row_offset;
+    const std::uint32_t* col_index = f.col_index;
+    const int ray_stride = f.ray_stride;
     std::size_t nonfinite = 0, range_rejected = 0, height_rejected = 0, outside = 0, accepted = 0;
-    int ray_countdown = 0;
-    // Ray gaps drawn uniformly from [1, 2 stride - 1] (mean: stride) by a tiny LCG: a fixed stride
-    // would pick the same azimuths on every ring of a spinning lidar, i.e. the same 2-D lines.
-    std::uint32_t lcg = 0x9E3779B9u;
-    const auto gap_span = static_cast<std::uint32_t>(2 * f.ray_stride - 1);
+    // Every ray_stride-th point, starting at a phase that changes from scan to scan: within a scan
+    // the rays of a spinning lidar then share azimuths across rings (the same cells, cache-friendly),
+    // and successive scans sweep the other azimuths.
+    int ray_countdown = ray_stride > 0 ? 1 + static_cast<int>((stamp * 7u) % static_cast<std::uint32_t>(ray_stride)) : 0;
 
     for (std::size_t k = 0; k < n; ++k) {
         const float px = xyz[3 * k], py = xyz[3 * k + 1], pz = xyz[3 * k + 2];
@@ -33,7 +40,7 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
             ++nonfinite;
             continue;
         }
-        if (!f.filter.range_ok(r2)) {
+        if (!filter.range_ok(r2)) {
             ++range_rejected;
             continue;
         }
@@ -41,15 +48,14 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
         const float vy = r10 * px + r11 * py + r12 * pz;
         const float vz = r20 * px + r21 * py + r22 * pz;
         const float z = vz + tz;
-        if (!f.filter.height_ok(z)) {
+        if (!filter.height_ok(z)) {
             ++height_rejected;
             continue;
         }
         const float cx = (vx + tx) * inv_res;
         const float cy = (vy + ty) * inv_res;
-        if (f.ray_stride > 0 && --ray_countdown <= 0) {
-            lcg = lcg * 1664525u + 1013904223u;
-            ray_countdown = 1 + static_cast<int>((lcg >> 8) % gap_span);
+        if (ray_stride > 0 && --ray_countdown <= 0) {
+            ray_countdown = ray_stride;
             out.ray_ends.emplace_back(cx, cy, z);
         }
         if (!(cx >= 0.0f && cx < cols_f && cy >= 0.0f && cy < rows_f)) {
@@ -60,15 +66,15 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
         const int col = static_cast<int>(cx);  // truncation = floor, cx >= 0
         const int row = static_cast<int>(cy);
         const float range = std::sqrt(r2);
-        const float uz = vz / range;
-        const PointVariance pv = point_variance<Type>(f.noise, range, pz, uz);
+        const float uz = vz * (1.0f / range);
+        const PointVariance pv = point_variance<Type>(noise, range, pz, uz);
         // On a slope, a horizontal error becomes a height error: slope prior^2 x (point's horizontal
         // variance + its offset from the cell centre, r^2/6), as a first-order term.
-        float var = pv.vertical + f.slope2 * (pv.horizontal + f.cell_offset_variance) + f.rot_yy * vy * vy +
-                    f.rot_xy * vx * vy + f.rot_xx * vx * vx;
-        var = std::fmax(var, f.min_variance);
+        float var = pv.vertical + slope2 * (pv.horizontal + cell_offset_variance) + rot_yy * vy * vy +
+                    rot_xy * vx * vy + rot_xx * vx * vx;
+        var = var > min_variance ? var : min_variance;  // (std::fmax is a libm call here)
 
-        const std::uint32_t i = f.row_offset[row] + f.col_index[col];
+        const std::uint32_t i = row_offset[row] + col_index[col];
         ScanCell& c = cells[i];
         if (c.stamp != stamp) {
             c.stamp = stamp;
@@ -80,9 +86,9 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
         const float dz = z - c.z;
         const float s = c.var + var;
         if (dz * dz <= gate2 * s) {  // same surface: inverse-variance fusion
-            const float gain = c.var / s;
+            const float gain = c.var * (1.0f / s);
             c.z += gain * dz;
-            c.var = c.var * var / s;
+            c.var = gain * var;
         } else if (dz > 0.0f) {  // a higher surface in the same scan wins
             c.z = z;
             c.var = var;

@@ -77,7 +77,7 @@ inline PointVariance point_variance(const NoiseCoefficients& k, float range, flo
     } else if constexpr (Type == SensorNoiseType::structured_light) {
         const float e = depth - k.c;
         // The depth error moves the point along its ray: scale by range / depth.
-        along = (k.a + k.b * e * e) * (range / std::fmax(depth, 1e-3f));
+        along = (k.a + k.b * e * e) * (range / (depth > 1e-3f ? depth : 1e-3f));
         lateral = k.lateral_per_depth * depth;
     } else if constexpr (Type == SensorNoiseType::stereo) {
         along = k.depth_sq_factor * depth * range;  // depth^2 * factor * (range / depth)
