@@ -16,6 +16,7 @@ __version__ = "0.1.0"
 _LAZY_EXPORTS: dict[str, str] = {
     "GridMap": "hybridtrav._core",
     "rectangle_footprint": "hybridtrav._core",
+    "ElevationMapper": "hybridtrav.elevation_mapper",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]
