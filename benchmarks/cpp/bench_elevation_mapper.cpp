@@ -37,16 +37,35 @@ Matrix6d covariance(int step) {
     return c;
 }
 
-double time_integration(const std::vector<Eigen::Vector3f>& scan, bool cleanup, bool with_covariance,
-                        hybridtrav::IntegrationStats& stats) {
+double elapsed_ms(const std::chrono::steady_clock::time_point& t0) {
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+}
+
+/// Median times of the lower bound and of the mapper, measured alternately scan by scan so that both
+/// see the same machine load (this 2-core machine is shared).
+std::pair<double, double> time_integration(const std::vector<Eigen::Vector3f>& scan, bool cleanup,
+                                           bool with_covariance, hybridtrav::IntegrationStats& stats) {
     ElevationMapper mapper(os1_config(cleanup));
+    bench::LowerBoundMap lower(400, 0.1f);
     const Eigen::Matrix4d pose = bench_pose();
+    const Eigen::Isometry3f pose_f(pose.cast<float>());
     const float* xyz = scan.front().data();
-    int step = 0;
-    return bench::median_ms(30, [&] {
-        const Matrix6d c = covariance(step++);
-        stats = mapper.integrate(xyz, scan.size(), pose, with_covariance ? &c : nullptr, 0.1 * step);
-    });
+    std::vector<double> lower_ms, mapper_ms;
+    for (int step = -1; step < 60; ++step) {  // step -1: warm-up
+        auto t0 = std::chrono::steady_clock::now();
+        lower.integrate(scan, pose_f);
+        if (step >= 0) lower_ms.push_back(elapsed_ms(t0));
+        const Matrix6d c = covariance(step + 1);
+        t0 = std::chrono::steady_clock::now();
+        stats = mapper.integrate(xyz, scan.size(), pose, with_covariance ? &c : nullptr, 0.1 * (step + 1));
+        if (step >= 0) mapper_ms.push_back(elapsed_ms(t0));
+    }
+    return {median(lower_ms), median(mapper_ms)};
 }
 
 }  // namespace
@@ -56,28 +75,25 @@ int main() {
     static_assert(sizeof(Eigen::Vector3f) == 3 * sizeof(float), "the scan must be packed xyz");
     const double points = static_cast<double>(scan.size());
 
-    bench::LowerBoundMap lower(400, 0.1f);
-    Eigen::Isometry3f pose_f(bench_pose().cast<float>());
-    const double lower_ms = bench::median_ms(50, [&] { lower.integrate(scan, pose_f); });
-    bench::row("lower bound: transform + cell + running mean, 131072 points", lower_ms, "ms", "",
-               "same run; 400 x 400 cells at 0.1 m, single thread, median of 50");
-
     hybridtrav::IntegrationStats stats;
-    const double full_ms = time_integration(scan, true, true, stats);
+    const auto [lower_ms, full_ms] = time_integration(scan, true, true, stats);
+    bench::row("lower bound: transform + cell + running mean, 131072 points", lower_ms, "ms", "",
+               "bench::LowerBoundMap, 400 x 400 cells at 0.1 m, single thread, median of 60, timed alternately "
+               "with the full mapper row");
     const std::string what_full =
         "laser noise (range + beam divergence) + roll/pitch covariance propagation per point + highest-surface "
         "reduction + Mahalanobis gate + Kalman fusion + motion update (400 x 400) + visibility clean-up (1 ray per " +
         std::to_string(os1_config(true).cleanup.ray_stride) + " points: " + std::to_string(stats.rays_cast) +
-        " rays, coarse 8 x 8 blocks then fine cells) every scan; median of 30 scans into the same map";
+        " rays, coarse 8 x 8 blocks then fine cells) every scan; median of 60 scans into the same map";
     bench::row("elevation mapper integrate, full (every step), 131072 points", full_ms, "ms",
                "<= 6.5 ms and <= 3x lower bound", what_full);
     bench::row("elevation mapper throughput, full", points / full_ms / 1e3, "M points/s", ">= 20");
     bench::row("elevation mapper / lower bound, full", full_ms / lower_ms, "x", "<= 3");
 
-    const double no_cleanup_ms = time_integration(scan, false, true, stats);
+    const double no_cleanup_ms = time_integration(scan, false, true, stats).second;
     bench::row("elevation mapper integrate, without visibility clean-up", no_cleanup_ms, "ms", "",
                "as the full row, clean-up disabled");
-    const double measurement_ms = time_integration(scan, false, false, stats);
+    const double measurement_ms = time_integration(scan, false, false, stats).second;
     bench::row("elevation mapper integrate, measurement update only", measurement_ms, "ms", "",
                "no pose covariance (no motion update, zero rotation term), no clean-up; noise model and gating kept");
 

@@ -143,3 +143,42 @@ TEST(ConfidenceBounds, RegionLeavesOtherCellsAlone) {
     EXPECT_TRUE(std::isnan(g.at("lower_bound", {0, 0})));
     EXPECT_TRUE(std::isnan(g.at("lower_bound", {3, 3})));
 }
+
+TEST(MotionUpdate, SameResultOnAMovedCircularBuffer) {
+    // Fill a map, move it (the buffers wrap), and compare the update cell by cell, by world position.
+    GridMap a = mapper_layers(6.0, 1.0);
+    for (int r = 0; r < 6; ++r) {
+        for (int c = 0; c < 6; ++c) {
+            for (const char* layer : {"elevation", "variance", "horizontal_variance_x", "horizontal_variance_y",
+                                      "horizontal_variance_xy"}) {
+                a.set(layer, {r, c}, 0.1f * static_cast<float>(r * 6 + c));
+            }
+        }
+    }
+    GridMap b = a;
+    b.move_to({2.0, -1.0});
+    ASSERT_FALSE(b.is_normalized());
+    Eigen::Matrix4d drift = Eigen::Matrix4d::Zero();
+    drift.diagonal() << 0.01, 0.02, 0.03, 0.004;
+    drift(0, 3) = drift(3, 0) = 0.001;
+    FusionConfig fusion;
+    fusion.max_horizontal_variance = 1e3;
+    apply_motion_update(a, drift, {0.5, 0.5}, fusion);
+    apply_motion_update(b, drift, {0.5, 0.5}, fusion);
+    int compared = 0;
+    for (int r = 0; r < 6; ++r) {
+        for (int c = 0; c < 6; ++c) {
+            const Eigen::Vector2d p = position_of(b.geometry(), {r, c});
+            const auto in_a = index_of(a.geometry(), p);
+            for (const char* layer : {"variance", "horizontal_variance_x", "horizontal_variance_y", "horizontal_variance_xy"}) {
+                if (!in_a) {
+                    EXPECT_TRUE(std::isnan(b.at(layer, {r, c})));
+                    continue;
+                }
+                EXPECT_FLOAT_EQ(b.at(layer, {r, c}), a.at(layer, *in_a)) << layer << " " << r << "," << c;
+                ++compared;
+            }
+        }
+    }
+    EXPECT_EQ(compared, 4 * 4 * 5);
+}

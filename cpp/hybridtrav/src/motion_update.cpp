@@ -48,30 +48,41 @@ void apply_motion_update(GridMap& map, const Eigen::Matrix4d& drift, const Eigen
     float* hvx = map.raw_data("horizontal_variance_x");
     float* hvy = map.raw_data("horizontal_variance_y");
     float* hvxy = map.raw_data("horizontal_variance_xy");
-    const float* elevation = map.raw_data("elevation");
     const auto dzz = static_cast<float>(drift(2, 2));
     const auto sxx = static_cast<float>(drift(0, 0)), syy = static_cast<float>(drift(1, 1));
     const auto sxy = static_cast<float>(drift(0, 1)), sxa = static_cast<float>(drift(0, 3));
     const auto sya = static_cast<float>(drift(1, 3)), saa = static_cast<float>(drift(3, 3));
     const auto max_var = static_cast<float>(fusion.max_variance);
     const auto max_h = static_cast<float>(fusion.max_horizontal_variance);
-    const double r = map.resolution();
+    const auto r = static_cast<float>(map.resolution());
+    const auto cols = static_cast<std::size_t>(map.cols());
+    const std::size_t start = map.storage_offset({0, 0});
+    const auto start_col = static_cast<int>(start % cols);
+    // Unknown cells hold NaN in every layer, and NaN stays NaN through + and std::min: no branch, so
+    // each run of contiguous buffer columns vectorises. Logical columns [0, cols - start_col) lie at
+    // buffer columns [start_col, cols), the rest wrap to [0, start_col).
+    const int runs[2][2] = {{0, map.cols() - start_col}, {map.cols() - start_col, map.cols()}};
     for (int row = 0; row < map.rows(); ++row) {
         // Cell positions relative to the robot: exact small numbers even far from the origin.
         const Eigen::Vector2d first = position_of(map.geometry(), {row, 0});
         const auto ry = static_cast<float>(first.y() - robot_xy.y());
         const auto rx0 = static_cast<float>(first.x() - robot_xy.x());
-        const std::size_t base = map.storage_offset({row, 0});
-        const std::size_t row_start = base - base % static_cast<std::size_t>(map.cols());
-        for (int col = 0; col < map.cols(); ++col) {
-            std::size_t i = base + static_cast<std::size_t>(col);
-            if (i >= row_start + static_cast<std::size_t>(map.cols())) i -= static_cast<std::size_t>(map.cols());
-            if (std::isnan(elevation[i])) continue;
-            const float rx = rx0 + static_cast<float>(col * r);
-            variance[i] = std::min(variance[i] + dzz, max_var);
-            hvx[i] = std::min(hvx[i] + sxx - 2.0f * ry * sxa + ry * ry * saa, max_h);
-            hvy[i] = std::min(hvy[i] + syy + 2.0f * rx * sya + rx * rx * saa, max_h);
-            hvxy[i] += sxy + rx * sxa - ry * sya - rx * ry * saa;
+        const std::size_t row_base = map.storage_offset({row, 0}) - static_cast<std::size_t>(start_col);
+        const float hx = sxx - 2.0f * ry * sxa + ry * ry * saa;
+        for (const auto& run : runs) {
+            // Buffer offset of logical column c is base + c (indices, not pointers: base may be < 0).
+            const std::ptrdiff_t base = static_cast<std::ptrdiff_t>(row_base) + (run[0] == 0 ? start_col : start_col - map.cols());
+            float* v = variance + base + run[0];
+            float* x = hvx + base + run[0];
+            float* y = hvy + base + run[0];
+            float* xy = hvxy + base + run[0];
+            for (int col = 0; col < run[1] - run[0]; ++col) {
+                const float rx = rx0 + static_cast<float>(col + run[0]) * r;
+                v[col] = std::min(v[col] + dzz, max_var);
+                x[col] = std::min(x[col] + hx, max_h);
+                y[col] = std::min(y[col] + syy + 2.0f * rx * sya + rx * rx * saa, max_h);
+                xy[col] += sxy + rx * sxa - ry * sya - rx * ry * saa;
+            }
         }
     }
 }

@@ -69,12 +69,12 @@ void VisibilityCleanup::build_block_maxima(const CleanupTarget& target) {
         float* blocks = block_max_.data() + static_cast<std::size_t>(row / b) * block_cols_;
         for (const auto& run : runs) {
             const int shift = run[0] == 0 ? start : start - target.cols;  // buffer col = logical col + shift
-            const float* h = target.elevation + target.row_offset[row] + shift;
+            const float* h = target.elevation + target.row_offset[row] + (run[0] + shift);  // logical run[0]
             for (int col = run[0]; col < run[1];) {
                 const int block = col / b;
                 const int stop = std::min(run[1], (block + 1) * b);
                 float m = blocks[block];
-                for (; col < stop; ++col) m = h[col] > m ? h[col] : m;
+                for (; col < stop; ++col) m = h[col - run[0]] > m ? h[col - run[0]] : m;
                 blocks[block] = m;
             }
         }
