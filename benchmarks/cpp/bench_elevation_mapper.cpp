@@ -81,8 +81,10 @@ int main() {
                "bench::LowerBoundMap, 400 x 400 cells at 0.1 m, single thread, median of 60, timed alternately "
                "with the full mapper row");
     const std::string what_full =
-        "laser noise (range + beam divergence) + roll/pitch covariance propagation per point + highest-surface "
-        "reduction + Mahalanobis gate + Kalman fusion + motion update (400 x 400) + visibility clean-up (1 ray per " +
+        "all points transformed and checked (" + std::to_string(stats.accepted_points) +
+        " fall inside the 40 m map); per accepted point: laser noise (range + beam divergence) + slope-prior term "
+        "+ roll/pitch covariance propagation, highest-surface reduction with gate; per cell: Mahalanobis gate + Kalman "
+        "fusion or multi-height inflation / end-cell see-through; motion update (400 x 400); visibility clean-up (1 ray per " +
         std::to_string(os1_config(true).cleanup.ray_stride) + " points: " + std::to_string(stats.rays_cast) +
         " rays, coarse 8 x 8 blocks then fine cells) every scan; median of 60 scans into the same map";
     bench::row("elevation mapper integrate, full (every step), 131072 points", full_ms, "ms",

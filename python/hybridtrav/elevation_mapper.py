@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import os
 from importlib import resources
-from typing import Any, Literal, Optional, Union
+from typing import Any, Literal
 
 import numpy as np
 import yaml
@@ -111,7 +111,9 @@ class ElevationMapperConfig(_Section):
     length_x: float = Field(40.0, gt=0.0)
     length_y: float = Field(40.0, gt=0.0)
     resolution: float = Field(0.1, gt=0.0)
-    sensor: SensorNoise = Field(default_factory=lambda: SensorNoise(**load_sensor_preset("ouster_os1_64")))
+    sensor: SensorNoise = Field(
+        default_factory=lambda: SensorNoise(**load_sensor_preset("ouster_os1_64"))
+    )
     preprocessing: Preprocessing = Field(default_factory=Preprocessing)
     fusion: Fusion = Field(default_factory=Fusion)
     motion: Motion = Field(default_factory=Motion)
@@ -129,18 +131,20 @@ class ElevationMapperConfig(_Section):
         return value
 
     @classmethod
-    def from_yaml(cls, path: Union[str, os.PathLike]) -> "ElevationMapperConfig":
+    def from_yaml(cls, path: str | os.PathLike) -> ElevationMapperConfig:
         """Load a YAML file; fields it leaves out take the defaults. FileNotFoundError if missing."""
         with open(path, encoding="utf-8") as stream:
             data = yaml.safe_load(stream)
         if data is None:
             data = {}
         if not isinstance(data, dict):
-            raise ValueError(f"{path}: an elevation mapper config must be a YAML mapping, got {type(data).__name__}")
+            raise ValueError(  # noqa: TRY004 (a file whose content is wrong: a value error)
+                f"{path}: an elevation mapper config must be a YAML mapping, got {type(data).__name__}"
+            )
         return cls.model_validate(data)
 
     @classmethod
-    def defaults(cls) -> "ElevationMapperConfig":
+    def defaults(cls) -> ElevationMapperConfig:
         """The shipped ``config/mapper.yaml``."""
         return cls.model_validate(yaml.safe_load(_config_text("mapper.yaml")))
 
@@ -149,7 +153,11 @@ class ElevationMapperConfig(_Section):
         from hybridtrav import _core
 
         core = _core.MapperConfig()
-        core.length_x, core.length_y, core.resolution = self.length_x, self.length_y, self.resolution
+        core.length_x, core.length_y, core.resolution = (
+            self.length_x,
+            self.length_y,
+            self.resolution,
+        )
         for section in ("sensor", "preprocessing", "fusion", "motion", "cleanup", "bounds"):
             target = getattr(core, section)
             for key, value in getattr(self, section).model_dump().items():
@@ -159,7 +167,7 @@ class ElevationMapperConfig(_Section):
         return core
 
 
-ConfigLike = Union[ElevationMapperConfig, dict, str, os.PathLike, None]
+ConfigLike = ElevationMapperConfig | dict | str | os.PathLike | None
 
 
 def _as_config(config: ConfigLike) -> ElevationMapperConfig:
@@ -193,13 +201,15 @@ class ElevationMapper:
         from hybridtrav import _core
 
         self.config = _as_config(config)
-        self._core = _core.ElevationMapper(self.config.to_core(), (float(center[0]), float(center[1])))
+        self._core = _core.ElevationMapper(
+            self.config.to_core(), (float(center[0]), float(center[1]))
+        )
 
     def integrate(
         self,
         points: np.ndarray,
         T_map_sensor: np.ndarray,
-        pose_covariance: Optional[np.ndarray] = None,
+        pose_covariance: np.ndarray | None = None,
         stamp: float = 0.0,
     ) -> dict[str, int]:
         """Fuse one scan: ``points`` (N, 3) float32 C-contiguous in the sensor frame, ``T_map_sensor``
@@ -208,21 +218,27 @@ class ElevationMapper:
         roll/pitch add to each point's height variance), ``stamp`` in seconds. Returns what happened
         to the points and cells. A bad argument raises TypeError/ValueError and changes nothing."""
         T = _float64_matrix(T_map_sensor, "T_map_sensor", (4, 4))
-        cov = None if pose_covariance is None else _float64_matrix(pose_covariance, "pose_covariance", (6, 6))
+        cov = (
+            None
+            if pose_covariance is None
+            else _float64_matrix(pose_covariance, "pose_covariance", (6, 6))
+        )
         return self._core.integrate(points, T, cov, float(stamp))
 
     def predict(self, pose_covariance: np.ndarray, stamp: float) -> None:
         """Motion update to the absolute 6x6 pose covariance ``pose_covariance``: the growth since the
         previous covariance (x, y, z, yaw; clipped to positive semi-definite) inflates the cells'
         vertical and horizontal variances, with the yaw lever arm from the last sensor position."""
-        self._core.predict(_float64_matrix(pose_covariance, "pose_covariance", (6, 6)), float(stamp))
+        self._core.predict(
+            _float64_matrix(pose_covariance, "pose_covariance", (6, 6)), float(stamp)
+        )
 
     def move_to(self, x: float, y: float) -> None:
         """Recentre the map near (x, y) without copying the cells that stay inside (they keep their
         values bit for bit; newly exposed cells are unknown)."""
         self._core.move_to(float(x), float(y))
 
-    def snapshot(self, region: Optional[tuple[int, int, int, int]] = None) -> Any:
+    def snapshot(self, region: tuple[int, int, int, int] | None = None) -> Any:
         """A consistent copy of the map (a ``GridMap``), bounds computed for ``region`` =
         (row, col, rows, cols) only, or for the whole map when None."""
         return self._core.snapshot(region)

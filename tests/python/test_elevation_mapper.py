@@ -4,15 +4,16 @@ from __future__ import annotations
 
 import threading
 
+import hybridtrav
 import numpy as np
 import pytest
 import yaml
-
-import hybridtrav
 from hybridtrav import _core
 from hybridtrav.elevation_mapper import SENSOR_PRESETS, ElevationMapperConfig, load_sensor_preset
 
-SENSOR_AT = np.array([[1, 0, 0, 0.05], [0, 1, 0, 0.05], [0, 0, 1, 2.0], [0, 0, 0, 1]], dtype=np.float64)
+SENSOR_AT = np.array(
+    [[1, 0, 0, 0.05], [0, 1, 0, 0.05], [0, 0, 1, 2.0], [0, 0, 0, 1]], dtype=np.float64
+)
 
 
 def small_config(**fusion) -> dict:
@@ -59,7 +60,11 @@ def test_every_sensor_preset_builds_a_mapper(name):
 
 def test_config_from_yaml_path_and_refusals(tmp_path):
     path = tmp_path / "mapper.yaml"
-    path.write_text(yaml.safe_dump({"resolution": 0.2, "sensor": "kinect_v1", "fusion": {"mahalanobis_threshold": 3.0}}))
+    path.write_text(
+        yaml.safe_dump(
+            {"resolution": 0.2, "sensor": "kinect_v1", "fusion": {"mahalanobis_threshold": 3.0}}
+        )
+    )
     mapper = hybridtrav.ElevationMapper(path)
     assert mapper.config.resolution == 0.2 and mapper.config.fusion.mahalanobis_threshold == 3.0
     assert mapper.map.shape == (200, 200)
@@ -68,7 +73,9 @@ def test_config_from_yaml_path_and_refusals(tmp_path):
     with pytest.raises(ValueError, match="unknown sensor preset 'sonar'"):
         ElevationMapperConfig(sensor="sonar")
     with pytest.raises(ValueError, match="mahalanobis_treshold"):
-        ElevationMapperConfig.model_validate({"fusion": {"mahalanobis_treshold": 2.0}})  # typo is refused
+        ElevationMapperConfig.model_validate(
+            {"fusion": {"mahalanobis_treshold": 2.0}}
+        )  # typo is refused
     with pytest.raises(ValueError, match="resolution"):
         hybridtrav.ElevationMapper({"resolution": 0.3})  # 40 m is not a multiple of 0.3 m
     with pytest.raises(TypeError, match="config must be"):
@@ -167,7 +174,9 @@ def test_one_thread_integrates_while_another_reads():
     config["sensor"] = {"type": "perfect"}
     mapper = hybridtrav.ElevationMapper(config)
     xs, ys = np.meshgrid(np.arange(-1.75, 2.0, 0.5), np.arange(-1.75, 2.0, 0.5))
-    points = np.stack([xs.ravel() - 0.05, ys.ravel() - 0.05, np.full(xs.size, -1.0)], 1).astype(np.float32)
+    points = np.stack([xs.ravel() - 0.05, ys.ravel() - 0.05, np.full(xs.size, -1.0)], 1).astype(
+        np.float32
+    )
     inconsistent = []
 
     def read() -> None:
