@@ -116,5 +116,12 @@ int main() {
     bench::row("motion update + confidence bounds, 400 x 400 map", motion_ms + bounds_ms, "ms", "<= 10");
     bench::row("snapshot (locked copy + bounds on the copy), 400 x 400 map", snapshot_ms, "ms", "",
                "what a reader thread pays per consistent copy");
+    // What the integrating thread can wait for: the copy-assignment into the reused staging map.
+    hybridtrav::GridMap raw({40.0, 40.0}, 0.1, {0.0, 0.0});
+    for (const auto& name : ElevationMapper::layer_names()) raw.add_layer(name, 1.0f);
+    hybridtrav::GridMap staging = raw;
+    const double hold_ms = bench::median_ms(30, [&] { staging = raw; });
+    bench::row("snapshot: map mutex held (copy-assign of 6 layers into the staging map)", hold_ms, "ms", "",
+               "the longest an integration waits for a concurrent reader");
     return 0;
 }

@@ -65,6 +65,7 @@ TEST(ElevationMapperWorld, TenScanDriveIsAccurateAndCalibrated) {
     std::mt19937 rng(42);
     for (int k = 0; k < 10; ++k) {
         const Eigen::Vector3d s = sensor_at(0.5 * k, 0.0);
+        mapper.move_to(s.head<2>());  // robot-centric: the buffers wrap from the second scan on
         const auto points = world::scan(w, s, 0.05 * k, rng);
         mapper.integrate(points.data(), points.size() / 3, world::pose(s, 0.05 * k), nullptr, 0.1 * k);
     }
@@ -89,6 +90,7 @@ TEST(ElevationMapperWorld, ObstacleThatMovesAwayIsGoneWithinFiveScans) {
     // under and behind the box is visible once it has gone.
     w.box = world::Box{8.0, 9.0, -0.5, 0.5, 0.6};
     ElevationMapper mapper(test_config());
+    mapper.move_to({2.35, -1.15});  // wrapped buffers: clean-up and fusion index through the wrap
     std::mt19937 rng(3);
     const Eigen::Vector3d s = sensor_at(0.0, 0.0);
     for (int k = 0; k < 5; ++k) {

@@ -45,8 +45,10 @@ ElevationMapper::ElevationMapper(const MapperConfig& config, const Eigen::Vector
     : config_((config.validate(), config)),
       map_({config.length_x, config.length_y}, config.resolution, center),
       cleanup_(config.cleanup),
-      robot_xy_(map_.center()) {
+      robot_xy_(map_.center()),
+      staging_(map_) {
     for (const auto& name : layer_names()) map_.add_layer(name);
+    staging_ = map_;
     scan_cells_.assign(map_.geometry().cell_count(), ScanCell{});
     accumulation_.touched.reserve(map_.geometry().cell_count());
 }
@@ -248,9 +250,15 @@ void ElevationMapper::move_to(const Eigen::Vector2d& position) {
 }
 
 GridMap ElevationMapper::snapshot(const std::optional<CellRegion>& region) const {
-    std::unique_lock<std::mutex> lock(mutex_);
-    GridMap copy = map_;
-    lock.unlock();
+    // Copy-assigning into the staging map reuses its memory (same layers and sizes): the map's lock
+    // is held for a plain memcpy only. The reader's own copy (allocation) happens after the unlock.
+    std::unique_lock<std::mutex> staging_lock(staging_mutex_);
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        staging_ = map_;
+    }
+    GridMap copy = staging_;
+    staging_lock.unlock();
     if (region) {
         compute_confidence_bounds(copy, *region, config_.bounds);
     } else {

@@ -8,9 +8,10 @@
 // scans keep disagreeing has its variance inflated until the gate opens and it adopts the new height.
 //
 // Threads: every public method is safe to call from any thread. Integration and motion updates
-// hold the map's mutex while they change it; `snapshot` copies the map under the same mutex (a
-// memcpy of the layers) and computes the confidence bounds on the copy after releasing it, so a
-// reader never sees a half-integrated scan and never blocks the integrating thread for long.
+// hold the map's mutex while they change it; `snapshot` copies the map under the same mutex into a
+// preallocated staging map (a memcpy of the layers), then makes the caller's copy and computes the
+// confidence bounds on it after releasing the mutex, so a reader never sees a half-integrated scan
+// and never blocks the integrating thread for longer than that memcpy.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -98,6 +99,8 @@ private:
     std::uint64_t scan_count_ = 0;
     std::optional<Eigen::Matrix4d> last_covariance_;
     Eigen::Vector2d robot_xy_;
+    mutable std::mutex staging_mutex_;  ///< taken before mutex_, never the other way round
+    mutable GridMap staging_;           ///< reused buffer of snapshot(), guarded by staging_mutex_
 };
 
 }  // namespace hybridtrav
