@@ -267,3 +267,28 @@ TEST(MapperConfig, InvalidFieldsAreNamed) {
     c.cleanup.ray_stride = 0;
     EXPECT_THROW(c.validate(), std::invalid_argument);
 }
+
+TEST(ElevationMapper, DepthCameraLookingDownUsesItsAxialNoise) {
+    for (const auto type : {SensorNoiseType::structured_light, SensorNoiseType::stereo}) {
+        MapperConfig config = small_config();
+        config.sensor.type = type;
+        config.sensor.normal_a = 0.0012;
+        config.sensor.normal_b = 0.0019;
+        config.sensor.normal_c = 0.4;
+        config.sensor.lateral_factor = 0.0;
+        config.sensor.focal_length_px = 400.0;
+        config.sensor.baseline = 0.1;
+        config.sensor.disparity_sigma_px = 0.2;
+        ElevationMapper m(config);
+        // Optical frame rotated 180 degrees about x: the camera's z axis points down the map's -z.
+        Eigen::Matrix4d T = sensor_pose();
+        T(1, 1) = -1.0;
+        T(2, 2) = -1.0;
+        const std::vector<float> xyz{0.0f, 0.0f, 2.0f};  // 2 m along the optical axis: map z = 1
+        m.integrate(xyz.data(), 1, T, nullptr, 0.0);
+        const float sigma = type == SensorNoiseType::structured_light ? 0.0012f + 0.0019f * 1.6f * 1.6f
+                                                                      : 0.005f * 4.0f;  // d^2 * 0.2 / 40
+        EXPECT_FLOAT_EQ(cell(m, "elevation"), 1.0f) << to_string(type);
+        EXPECT_FLOAT_EQ(cell(m, "variance"), sigma * sigma) << to_string(type);
+    }
+}
