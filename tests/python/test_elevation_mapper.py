@@ -193,3 +193,35 @@ def test_one_thread_integrates_while_another_reads():
     reader.join()
     assert not inconsistent
     assert np.nanmax(mapper.map["time"]) == 200.0
+
+
+def test_real_rellis_scan_gives_a_consistent_map(rellis_sample_dir):
+    """The real RELLIS-3D Ouster OS1-64 scan (no-returns are zero rows): counts add up, bounds are
+    ordered, and the ground near the robot lies below the sensor."""
+    scan = np.fromfile(rellis_sample_dir / "000104.bin", dtype=np.float32).reshape(-1, 4)
+    points = np.ascontiguousarray(scan[:, :3])
+    mapper = hybridtrav.ElevationMapper({"sensor": "ouster_os1_64"})
+    stats = mapper.integrate(points, np.eye(4))
+    assert stats["input_points"] == 131072
+    counted = (
+        stats["nonfinite_points"]
+        + stats["range_rejected"]
+        + stats["height_rejected"]
+        + stats["outside_map"]
+        + stats["accepted_points"]
+    )
+    assert counted == 131072
+    no_return = int((np.abs(points).sum(1) == 0).sum())  # zero rows
+    assert stats["range_rejected"] >= no_return
+    grid = mapper.map
+    known = ~np.isnan(grid["elevation"])
+    assert known.sum() > 5000
+    h, lo, hi = grid["elevation"][known], grid["lower_bound"][known], grid["upper_bound"][known]
+    assert (grid["variance"][known] > 0).all()
+    assert (lo <= h).all() and (h <= hi).all()
+    fused = grid["fused_elevation"][known]
+    assert (lo <= fused + 1e-6).all() and (fused <= hi + 1e-6).all()
+    rows, cols = np.nonzero(known)
+    xy = np.array([grid.position_of(int(r), int(c)) for r, c in zip(rows, cols)])
+    near = np.hypot(xy[:, 0], xy[:, 1]) < 8.0
+    assert -3.0 < float(np.median(h[near])) < 0.0  # the lidar is mounted above the ground
