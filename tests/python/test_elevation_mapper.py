@@ -225,3 +225,12 @@ def test_real_rellis_scan_gives_a_consistent_map(rellis_sample_dir):
     xy = np.array([grid.position_of(int(r), int(c)) for r, c in zip(rows, cols)])
     near = np.hypot(xy[:, 0], xy[:, 1]) < 8.0
     assert -3.0 < float(np.median(h[near])) < 0.0  # the lidar is mounted above the ground
+
+
+def test_voxel_downsampling_merges_points_of_one_voxel():
+    config = small_config()
+    config["preprocessing"]["voxel_size"] = 0.1
+    mapper = hybridtrav.ElevationMapper(config)
+    points = np.array([[0.01, 0.01, -1.0], [0.03, 0.02, -1.0], [0.6, 0.6, -1.0]], dtype=np.float32)
+    stats = mapper.integrate(points, SENSOR_AT)
+    assert stats["input_points"] == 3 and stats["accepted_points"] == 2
