@@ -45,3 +45,6 @@ def main(
 from hybridtrav.smoke import smoke_command  # noqa: E402  (replaced by the pipeline demo)
 
 app.command("demo")(smoke_command)
+from hybridtrav.sim.cli import sim_command  # noqa: E402
+
+app.command("sim")(sim_command)

@@ -1,0 +1,119 @@
+"""Simulate and write a whole sequence: world, drive, synchronised camera + LIDAR, odometry, truth."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+
+from hybridtrav.sim import mount
+from hybridtrav.sim import writer as W
+from hybridtrav.sim.appearance import Appearance
+from hybridtrav.sim.camera_render import PinholeCamera, render
+from hybridtrav.sim.drive import drive_poses, simulate_odometry, stamps
+from hybridtrav.sim.geometry import euler_from_rotation
+from hybridtrav.sim.lidar import os1_64, scan, vlp_32c
+from hybridtrav.sim.traversability_truth import RobotLimits, traversability_truth
+from hybridtrav.sim.world import World
+from hybridtrav.sim.world_gen import generate_world
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    """Everything that defines a simulated sequence (same config + seed -> identical files)."""
+
+    seed: int = 0
+    frames: int = 100
+    size: float = 200.0
+    resolution: float = 0.1
+    width: int = 640
+    height: int = 400
+    speed: float = 2.0
+    rate_hz: float = 10.0
+    range_noise: float = 0.02
+    dropout: float = 0.0
+    velodyne: bool = False
+
+
+def simulate_sequence(
+    out: Path, config: SimConfig = SimConfig(), world: World | None = None, progress: Callable[[int], None] | None = None
+) -> dict:
+    """Generate ``config.frames`` frames into ``out`` (RELLIS-3D layout); return timing figures (s)."""
+    out = Path(out)
+    if out.exists() and not out.is_dir():
+        raise FileExistsError(f"--out {out} exists and is not a folder")
+    t_start = time.perf_counter()
+    if world is None:
+        world = generate_world(config.seed, config.size, config.resolution)
+    t_world = time.perf_counter() - t_start
+    rng = np.random.default_rng([config.seed, 1])
+    appearance = Appearance(np.random.default_rng([config.seed, 2]))
+    camera = PinholeCamera.rellis().scaled(config.width, config.height)
+    os1 = os1_64(range_noise=config.range_noise, dropout=config.dropout)
+    vel = vlp_32c(range_noise=config.range_noise, dropout=config.dropout) if config.velodyne else None
+    body = drive_poses(world, config.frames, config.speed, config.rate_hz)
+    times = stamps(config.frames, config.rate_hz)
+    t_lidar, t_cam = body @ mount.t_body_lidar(), body @ mount.t_body_camera()
+    odom, cov = simulate_odometry(body, rng)
+    t_frames = time.perf_counter()
+    for k in range(config.frames):
+        view = render(world, camera, t_cam[k], appearance, rng)
+        os1_scan = scan(world, os1, t_lidar[k], rng)
+        vel_scan = scan(world, vel, t_lidar[k] @ _t_lidar_velodyne(), rng) if vel else None
+        W.write_frame(out, k, float(times[k]), view, os1_scan, vel_scan)
+        if progress:
+            progress(k)
+    t_frames = time.perf_counter() - t_frames
+    truth = traversability_truth(world, RobotLimits())
+    eul = np.array([euler_from_rotation(p[:3, :3]) for p in odom])
+    meta = {
+        "generator": "hybridtrav.sim",
+        "config": asdict(config),
+        "frames": config.frames,
+        "lidar": {"name": os1.name, "beams": os1.beams, "columns": os1.columns, "max_range": os1.max_range,
+                  "frame": "x forward, y left, z up"},  # fmt: skip
+        "camera": {"width": camera.width, "height": camera.height, "fx": camera.fx, "fy": camera.fy,
+                   "cx": camera.cx, "cy": camera.cy, "distortion": "none"},  # fmt: skip
+        "T_body_lidar": mount.t_body_lidar().tolist(),
+        "T_body_camera": mount.t_body_camera().tolist(),
+        "T_lidar_camera": mount.t_lidar_camera().tolist(),
+        "features": world.features,
+    }
+    W.write_static(
+        out,
+        meta,
+        **{
+            "poses.txt": W.kitti_lines(t_lidar),
+            "poses_body.txt": W.kitti_lines(body),
+            "times.txt": "".join(f"{s:.6f}\n" for s in times).encode(),
+            "camera_info.txt": f"{camera.fx:.6f} {camera.fy:.6f} {camera.cx:.6f} {camera.cy:.6f}\n".encode(),
+            "transforms.yaml": W.transforms_yaml(mount.t_lidar_camera()),
+            "odometry.txt": W.odometry_text(times, odom, cov, eul),
+            "ground_truth.npz": W.npz_bytes(
+                height=world.terrain.heights,
+                surface_height=world.surface_height,
+                ground_class=world.terrain.classes,
+                class_id=truth.class_id,
+                traversability=truth.cost,
+                lethal=truth.lethal,
+                slope_deg=truth.slope_deg,
+                step_m=truth.step_m,
+                origin=np.array(world.terrain.origin),
+                resolution=np.array(world.terrain.resolution),
+                limits=np.array([truth.limits.max_slope_deg, truth.limits.max_step_m,
+                                 truth.limits.slope_window_m, truth.limits.step_window_m]),  # fmt: skip
+            ),
+        },
+    )
+    total = time.perf_counter() - t_start
+    return {"world_s": t_world, "frames_s": t_frames, "total_s": total, "per_frame_s": t_frames / config.frames}
+
+
+def _t_lidar_velodyne() -> np.ndarray:
+    """The VLP-32C sits 0.1 m under the Ouster on the same mast, same axes (a simulator choice)."""
+    out = np.eye(4)
+    out[2, 3] = -0.1
+    return out
