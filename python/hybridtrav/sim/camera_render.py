@@ -10,6 +10,7 @@ world upwards, void 0 for rays that pass the world's edge below the horizon). No
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -62,10 +63,17 @@ class PinholeCamera:
         return uv, z
 
     def pixel_rays(self) -> np.ndarray:
-        """(height * width, 3) unit camera-frame rays through the pixel centres, row-major."""
-        u, v = np.meshgrid(np.arange(self.width, dtype=np.float64), np.arange(self.height, dtype=np.float64))
-        d = np.stack([(u - self.cx) / self.fx, (v - self.cy) / self.fy, np.ones_like(u)], axis=-1).reshape(-1, 3)
-        return d / np.linalg.norm(d, axis=1, keepdims=True)
+        """(height * width, 3) unit camera-frame rays through the pixel centres, row-major (read-only)."""
+        return _pixel_rays(self)
+
+
+@lru_cache(maxsize=4)
+def _pixel_rays(camera: PinholeCamera) -> np.ndarray:
+    u, v = np.meshgrid(np.arange(camera.width, dtype=np.float64), np.arange(camera.height, dtype=np.float64))
+    d = np.stack([(u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, np.ones_like(u)], axis=-1).reshape(-1, 3)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    d.flags.writeable = False
+    return d
 
 
 @dataclass

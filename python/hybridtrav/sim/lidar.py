@@ -11,6 +11,7 @@ Points with no return (beyond ``max_range``, sky, dropout) are written as zeros 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from functools import lru_cache
 
 import numpy as np
 
@@ -55,12 +56,18 @@ class LidarModel:
         return replace(self, range_noise=range_noise, dropout=dropout)
 
     def directions(self) -> np.ndarray:
-        """(columns * beams, 3) unit ray directions in the sensor frame, in point order."""
-        el = np.radians(np.asarray(self.elevations_deg))
-        az = -2.0 * np.pi * np.arange(self.columns) / self.columns
-        a, e = np.meshgrid(az, el, indexing="ij")  # (columns, beams)
-        d = np.stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)], axis=-1)
-        return d.reshape(-1, 3)
+        """(columns * beams, 3) unit ray directions in the sensor frame, in point order (read-only)."""
+        return _directions(self.elevations_deg, self.columns)
+
+
+@lru_cache(maxsize=8)
+def _directions(elevations_deg: tuple[float, ...], columns: int) -> np.ndarray:
+    el = np.radians(np.asarray(elevations_deg))
+    az = -2.0 * np.pi * np.arange(columns) / columns
+    a, e = np.meshgrid(az, el, indexing="ij")  # (columns, beams)
+    d = np.stack([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)], axis=-1).reshape(-1, 3)
+    d.flags.writeable = False
+    return d
 
 
 def os1_64(**overrides) -> LidarModel:
@@ -90,6 +97,9 @@ class LidarScan:
 
 # Rough reflectivity per raw class, so intensity carries some meaning (0..1 before range falloff).
 _REFLECTIVITY = {3: 0.45, 4: 0.4, 19: 0.45, 1: 0.3, 33: 0.2, 10: 0.15, 23: 0.35, 6: 0.02, 31: 0.05}
+_REFLECTIVITY_LUT = np.full(256, 0.3)
+for _raw, _value in _REFLECTIVITY.items():
+    _REFLECTIVITY_LUT[_raw] = _value
 
 
 def scan(world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.random.Generator) -> LidarScan:
@@ -102,8 +112,8 @@ def scan(world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.ran
     if t_world_lidar.shape != (4, 4):
         raise ValueError(f"t_world_lidar must be a 4x4 matrix, got shape {t_world_lidar.shape}")
     d_sensor = model.directions()
-    rot = t_world_lidar[:3, :3]
-    hits = world.raycast(t_world_lidar[:3, 3], d_sensor @ rot.T, model.max_range)
+    d_world = d_sensor @ t_world_lidar[:3, :3].T
+    hits = world.raycast(t_world_lidar[:3, 3], d_world, model.max_range)
     n = len(d_sensor)
     noise = rng.standard_normal(n) * model.range_noise if model.range_noise > 0 else np.zeros(n)
     drop = rng.uniform(size=n) < model.dropout if model.dropout > 0 else np.zeros(n, dtype=bool)
@@ -111,8 +121,7 @@ def scan(world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.ran
     valid = hits.hit & ~drop & (r >= model.min_range) & (r <= model.max_range)
     r = np.where(valid, r, 0.0)
     xyz = (d_sensor * r[:, None]).astype(np.float32)
-    refl = np.vectorize(lambda c: _REFLECTIVITY.get(int(c), 0.3), otypes=[float])(np.arange(256))
-    cos_inc = np.abs((hits.normal * (d_sensor @ rot.T)).sum(1))
-    intensity = np.where(valid, refl[hits.class_id] * (0.3 + 0.7 * cos_inc) / (1.0 + 0.01 * r) * 0.01, 0.0)
+    cos_inc = np.abs((hits.normal * d_world).sum(1))
+    intensity = np.where(valid, _REFLECTIVITY_LUT[hits.class_id] * (0.3 + 0.7 * cos_inc) / (1.0 + 0.01 * r) * 0.01, 0.0)
     label = np.where(valid, hits.class_id, 0).astype(np.uint16)
     return LidarScan(xyz, intensity.astype(np.float32), label, valid, r.astype(np.float32))

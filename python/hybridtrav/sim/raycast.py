@@ -27,7 +27,7 @@ class HeightfieldTracer:
     def __init__(self, terrain: Terrain, max_tile_m: float = 26.0) -> None:
         self.terrain = terrain
         h = terrain.heights
-        self._h = h.astype(np.float64).ravel()
+        self._h = h.ravel()
         self._nx = h.shape[1]
         level = np.maximum(np.maximum(h[:-1, :-1], h[1:, :-1]), np.maximum(h[:-1, 1:], h[1:, 1:]))
         kernel = np.ones((3, 3), np.uint8)
@@ -36,7 +36,7 @@ class HeightfieldTracer:
         offset = 0
         while True:
             dilated = cv2.dilate(level, kernel, borderType=cv2.BORDER_REPLICATE)
-            flats.append(dilated.astype(np.float64).ravel())
+            flats.append(dilated.astype(np.float32).ravel())
             offsets.append(offset)
             widths.append(dilated.shape[1])
             tiles.append(size * terrain.resolution)
@@ -68,6 +68,18 @@ class HeightfieldTracer:
         k = iv * nx + iu
         h = self._h
         return (h[k] * (1 - fu) + h[k + 1] * fu) * (1 - fv) + (h[k + nx] * (1 - fu) + h[k + nx + 1] * fu) * fv
+
+    def _start_level(self, px: np.ndarray, py: np.ndarray, pz: np.ndarray) -> np.ndarray:
+        """The coarsest level whose dilated tile maximum lies below each start point (0 if none)."""
+        x0, y0 = self.terrain.origin
+        level = np.zeros(len(px), dtype=np.int64)
+        for k in range(1, self.levels):
+            w, hgt = self._widths[k], self._heights_of_level[k]
+            tx = np.clip(((px - x0) / self._tiles[k]).astype(np.int64), 0, w - 1)
+            ty = np.clip(((py - y0) / self._tiles[k]).astype(np.int64), 0, hgt - 1)
+            free = pz > self._mip[self._offsets[k] + ty * w + tx] + _ABOVE_EPS
+            level = np.where(free, k, level)
+        return level
 
     def _entry_exit(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray):
         """Clip rays to the box (terrain bounds) x (height range); return (t_start, t_end)."""
@@ -110,54 +122,63 @@ class HeightfieldTracer:
         result[idx[under]] = t[under]
         keep = ~under
         idx, ox, oy, oz, dx, dy, dz, t, tend = (a[keep] for a in (idx, ox, oy, oz, dx, dy, dz, t, tend))
-        inv_h = 1.0 / np.maximum(np.hypot(dx, dy), 1e-12)
-        level = np.full(len(idx), self.levels - 1, dtype=np.int64)
-        res = self.terrain.resolution
-        x0, y0 = self.terrain.origin
+        f32 = np.float32
+        # State rows: ox oy oz dx dy dz tend inv_h inv_down (one array, so compaction is one take).
+        st = np.empty((9, len(idx)), dtype=f32)
+        st[0], st[1], st[2], st[3], st[4], st[5], st[6] = ox, oy, oz, dx, dy, dz, tend
+        st[7] = 1.0 / np.maximum(np.hypot(dx, dy), 1e-12)
+        with np.errstate(divide="ignore"):
+            st[8] = np.where(dz < 0, -1.0 / np.minimum(dz, -1e-30), np.inf)
+        t = t.astype(f32)
+        level = self._start_level(ox + t * dx, oy + t * dy, oz + t * dz)
+        res = f32(self.terrain.resolution)
+        x0, y0 = f32(self.terrain.origin[0]), f32(self.terrain.origin[1])
+        tiles = self._tiles.astype(f32)
+        inv_tiles = (1.0 / self._tiles).astype(f32)
+        top_level = self.levels - 1
         hit_a, hit_b, hit_rows = [], [], []
-        fine_cap = 2.0 * res
+        fine_cap = f32(2.0) * res
+        half_res = f32(0.5) * res
+        errstate = np.errstate(invalid="ignore", over="ignore")
+        errstate.__enter__()
         while len(idx):
+            ox, oy, oz, dx, dy, dz, tend, inv_h, inv_down = st
             px, py, pz = ox + t * dx, oy + t * dy, oz + t * dz
-            tile = self._tiles[level]
             w = self._widths[level]
-            tx = np.clip(((px - x0) / tile).astype(np.int64), 0, w - 1)
-            ty = np.clip(((py - y0) / tile).astype(np.int64), 0, self._heights_of_level[level] - 1)
-            top = self._mip[self._offsets[level] + ty * w + tx]
-            above = pz > top + _ABOVE_EPS
-            dt_side = tile * inv_h
-            with np.errstate(divide="ignore"):
-                dt_down = np.where(dz < 0, (pz - top) / np.maximum(-dz, 1e-300), np.inf)
-            step = np.where(above, np.minimum(dt_side, dt_down), 0.0)
+            tx = np.minimum(np.maximum(((px - x0) * inv_tiles[level]).astype(np.int64), 0), w - 1)
+            ty = np.minimum(np.maximum(((py - y0) * inv_tiles[level]).astype(np.int64), 0), self._heights_of_level[level] - 1)
+            clear = pz - self._mip[self._offsets[level] + ty * w + tx]
+            above = clear > _ABOVE_EPS
+            dt_side = tiles[level] * inv_h
+            dt_down = clear * inv_down
+            side_limited = dt_side <= dt_down
+            step = np.where(above, np.where(side_limited, dt_side, dt_down), f32(0.0))
             fine = ~above & (level == 0)
-            fine_dt = np.minimum(0.5 * res * inv_h, fine_cap)
-            step = np.where(fine, fine_dt, step)
+            step = np.where(fine, np.minimum(half_res * inv_h, fine_cap), step)
             t_new = t + step
-            hit = np.zeros(len(idx), dtype=bool)
-            if fine.any():
-                f_idx = np.nonzero(fine)[0]
+            # Climb after a free sideways step, descend after landing on a tile's top or touching it.
+            level = np.where(above & side_limited, np.minimum(level + 1, top_level), np.maximum(level - 1, 0))
+            alive = t_new <= tend
+            f_idx = np.nonzero(fine)[0]
+            if len(f_idx):
                 tf = t_new[f_idx]
                 zf = oz[f_idx] + tf * dz[f_idx]
                 hf = self._surface(ox[f_idx] + tf * dx[f_idx], oy[f_idx] + tf * dy[f_idx])
                 crossed = (zf <= hf) & (t[f_idx] <= tend[f_idx])
-                hit[f_idx[crossed]] = True
-            if hit.any():
-                hit_a.append(t[hit])
-                hit_b.append(t_new[hit])
-                hit_rows.append(
-                    np.stack([idx[hit], ox[hit], oy[hit], oz[hit], dx[hit], dy[hit], dz[hit], tend[hit]], 1)
-                )
-            side_limited = above & (dt_side <= dt_down)
-            level = np.where(side_limited, np.minimum(level + 1, self.levels - 1), level)
-            level = np.where(~above & (level > 0), level - 1, level)
+                if crossed.any():
+                    hit = f_idx[crossed]
+                    hit_a.append(t[hit])
+                    hit_b.append(t_new[hit])
+                    hit_rows.append(np.concatenate([idx[hit][None].astype(np.float64), st[:7, hit]], 0).T)
+                    alive[hit] = False
             t = t_new
-            alive = ~hit & (t <= tend)
             if not alive.all():
-                idx, ox, oy, oz, dx, dy, dz, t, tend, inv_h, level = (
-                    a[alive] for a in (idx, ox, oy, oz, dx, dy, dz, t, tend, inv_h, level)
-                )
+                keep = np.nonzero(alive)[0]
+                st, t, level, idx = st[:, keep], t[keep], level[keep], idx[keep]
+        errstate.__exit__(None, None, None)
         if hit_rows:
-            rows = np.concatenate(hit_rows)
-            ta, tb = np.concatenate(hit_a), np.concatenate(hit_b)
+            rows = np.concatenate(hit_rows).astype(np.float64)
+            ta, tb = np.concatenate(hit_a).astype(np.float64), np.concatenate(hit_b).astype(np.float64)
             ridx = rows[:, 0].astype(np.int64)
             rox, roy, roz, rdx, rdy, rdz, rend = rows[:, 1:].T
             for _ in range(_BISECTIONS):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import multiprocessing as mp
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -36,6 +37,22 @@ class SimConfig:
     range_noise: float = 0.02
     dropout: float = 0.0
     velodyne: bool = False
+    workers: int = 2
+
+
+# Read by the frame workers; set before they fork so the world is shared copy-on-write.
+_JOB: dict = {}
+
+
+def _render_frame(k: int) -> int:
+    """Render, scan and write frame ``k``; its noise comes from its own Generator (order-free)."""
+    j = _JOB
+    rng = np.random.default_rng([j["seed"], 3, k])
+    view = render(j["world"], j["camera"], j["t_cam"][k], j["appearance"], rng)
+    os1_scan = scan(j["world"], j["os1"], j["t_lidar"][k], rng)
+    vel_scan = scan(j["world"], j["vel"], j["t_lidar"][k] @ _t_lidar_velodyne(), rng) if j["vel"] else None
+    W.write_frame(j["out"], k, float(j["times"][k]), view, os1_scan, vel_scan)
+    return k
 
 
 def simulate_sequence(
@@ -49,6 +66,8 @@ def simulate_sequence(
     if world is None:
         world = generate_world(config.seed, config.size, config.resolution)
     t_world = time.perf_counter() - t_start
+    if config.workers < 1:
+        raise ValueError(f"workers must be >= 1, got {config.workers}")
     rng = np.random.default_rng([config.seed, 1])
     appearance = Appearance(np.random.default_rng([config.seed, 2]))
     camera = PinholeCamera.rellis().scaled(config.width, config.height)
@@ -59,13 +78,23 @@ def simulate_sequence(
     t_lidar, t_cam = body @ mount.t_body_lidar(), body @ mount.t_body_camera()
     odom, cov = simulate_odometry(body, rng)
     t_frames = time.perf_counter()
-    for k in range(config.frames):
-        view = render(world, camera, t_cam[k], appearance, rng)
-        os1_scan = scan(world, os1, t_lidar[k], rng)
-        vel_scan = scan(world, vel, t_lidar[k] @ _t_lidar_velodyne(), rng) if vel else None
-        W.write_frame(out, k, float(times[k]), view, os1_scan, vel_scan)
-        if progress:
-            progress(k)
+    _JOB.clear()
+    _JOB.update(seed=config.seed, world=world, camera=camera, appearance=appearance, os1=os1, vel=vel,
+                t_cam=t_cam, t_lidar=t_lidar, times=times, out=out)  # fmt: skip
+    try:
+        workers = min(config.workers, config.frames)
+        if workers > 1 and "fork" in mp.get_all_start_methods():
+            with mp.get_context("fork").Pool(workers) as pool:
+                for done, _ in enumerate(pool.imap_unordered(_render_frame, range(config.frames))):
+                    if progress:
+                        progress(done)
+        else:
+            for k in range(config.frames):
+                _render_frame(k)
+                if progress:
+                    progress(k)
+    finally:
+        _JOB.clear()
     t_frames = time.perf_counter() - t_frames
     truth = traversability_truth(world, RobotLimits())
     eul = np.array([euler_from_rotation(p[:3, :3]) for p in odom])
@@ -99,8 +128,6 @@ def simulate_sequence(
                 class_id=truth.class_id,
                 traversability=truth.cost,
                 lethal=truth.lethal,
-                slope_deg=truth.slope_deg,
-                step_m=truth.step_m,
                 origin=np.array(world.terrain.origin),
                 resolution=np.array(world.terrain.resolution),
                 limits=np.array([truth.limits.max_slope_deg, truth.limits.max_step_m,

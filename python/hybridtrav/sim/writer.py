@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import io
 import os
+import zipfile
 from pathlib import Path
 
 import cv2
@@ -120,9 +121,16 @@ def odometry_text(stamps: np.ndarray, poses: np.ndarray, covariances: np.ndarray
 
 
 def npz_bytes(**arrays) -> bytes:
-    """Bytes of a compressed .npz archive of the given arrays."""
+    """Bytes of an .npz archive (``np.load`` reads it): integer/bool members deflated, float ones
+    stored (deflating float rasters costs seconds and saves little)."""
     buf = io.BytesIO()
-    np.savez_compressed(buf, **arrays)
+    with zipfile.ZipFile(buf, "w") as archive:
+        for name, value in arrays.items():
+            value = np.asanyarray(value)
+            member = io.BytesIO()
+            np.lib.format.write_array(member, value, allow_pickle=False)
+            method = zipfile.ZIP_STORED if value.dtype.kind == "f" else zipfile.ZIP_DEFLATED
+            archive.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=(2020, 1, 1, 0, 0, 0)), member.getvalue(), method)
     return buf.getvalue()
 
 
