@@ -17,7 +17,7 @@ from hybridtrav.sim.camera_render import PinholeCamera, render
 from hybridtrav.sim.drive import drive_poses, simulate_odometry, stamps
 from hybridtrav.sim.geometry import euler_from_rotation
 from hybridtrav.sim.lidar import os1_64, scan, vlp_32c
-from hybridtrav.sim.traversability_truth import RobotLimits, traversability_truth
+from hybridtrav.sim.ground_truth import RobotLimits, traversability_truth
 from hybridtrav.sim.world import World
 from hybridtrav.sim.world_gen import generate_world
 
@@ -100,7 +100,7 @@ def simulate_sequence(
     eul = np.array([euler_from_rotation(p[:3, :3]) for p in odom])
     meta = {
         "generator": "hybridtrav.sim",
-        "config": asdict(config),
+        "config": {k: v for k, v in asdict(config).items() if k != "workers"},  # output is worker-free
         "frames": config.frames,
         "lidar": {"name": os1.name, "beams": os1.beams, "columns": os1.columns, "max_range": os1.max_range,
                   "frame": "x forward, y left, z up"},  # fmt: skip

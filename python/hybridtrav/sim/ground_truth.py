@@ -11,7 +11,8 @@ Definition (all on the world's node raster, cell = node, spacing ``res``):
 * **lethal** where ``c_sem == 1`` (tree, fence, log, rubble, water, person, vehicle, ...), or
   ``slope > max_slope_deg``, or ``step > max_step_m``.
 * **cost** = 1.0 where lethal, else ``c_sem`` (0 free .. <1), the traversability the fused map
-  should approach. Cells outside the map do not exist (no NaN in the truth).
+  should approach. Cells outside the map do not exist (no NaN in the truth); within half a
+  window of the raster border the neighbours are edge-replicated, which flattens slope there.
 """
 
 from __future__ import annotations
