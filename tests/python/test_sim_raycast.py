@@ -103,3 +103,33 @@ def test_bad_rays_are_refused():
         world.raycast(np.zeros(3), np.array([[0.0, 0.0, -2.0]]), 5.0)
     with pytest.raises(ValueError, match="origins"):
         world.raycast(np.zeros((2, 3)), np.array([[0.0, 0.0, -1.0]]), 5.0)
+
+
+def test_grazing_rays_do_not_step_over_a_thin_spike():
+    t = flat_terrain(20.0, 0.1, height=0.0)
+    t.heights[100, 130] = 1.0  # one node at (3.0, 0.0) raised 1 m: a 0.2 m wide pyramid-like spike
+    world = World(t)
+    o = np.array([0.0, 0.0, 0.9])
+    # Nearly level rays that pass the spike's top (height 1 - 10 r near the node) at various offsets.
+    ys = np.linspace(-0.012, 0.012, 25)
+    d = np.stack([np.full_like(ys, 3.0), ys, np.full_like(ys, 0.02)], 1)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    hits = world.raycast(o, d, 20.0)
+    for k in range(len(d)):
+        t_ref, kind, _ = march(world, o, d[k], 20.0, step=0.0005)
+        assert (t_ref is None) == (not hits.hit[k])
+        if t_ref is not None:
+            assert hits.t[k] == pytest.approx(t_ref, abs=2e-3)
+    assert 8 <= hits.hit.sum() < 25  # only rays within ~8 mm of the tip clip it
+
+
+def test_grid_shared_approach_gives_the_same_hits():
+    from hybridtrav.sim import generate_world, os1_64
+
+    world = generate_world(4, size=60.0)
+    o = np.array([0.0, 0.0, float(world.height(0.0, 0.0)) + 1.0])
+    d = os1_64().directions()
+    plain = world.raycast(o, d, 60.0)
+    shared = world.raycast(o, d, 60.0, grid=(2048, 64))
+    np.testing.assert_allclose(np.where(plain.hit, plain.t, -1), np.where(shared.hit, shared.t, -1), atol=1e-4)
+    np.testing.assert_array_equal(plain.class_id, shared.class_id)

@@ -99,7 +99,7 @@ def render(
     if t_world_camera.shape != (4, 4):
         raise ValueError(f"t_world_camera must be a 4x4 matrix, got shape {t_world_camera.shape}")
     dirs = camera.pixel_rays() @ t_world_camera[:3, :3].T
-    hits = world.raycast(t_world_camera[:3, 3], dirs, max_range)
+    hits = world.raycast(t_world_camera[:3, 3], dirs, max_range, grid=(camera.height, camera.width))
     n = len(dirs)
     rgb = np.zeros((n, 3))
     label = hits.class_id.copy()
@@ -108,6 +108,13 @@ def render(
     if len(world.primitives):
         kinds = np.where(hits.primitive >= 0, world.primitives.kind[np.maximum(hits.primitive, 0)], -1)
     rgb[h] = appearance.surface(hits.class_id[h], hits.points[h], hits.normal[h], hits.t[h], kinds[h])
+    # Still water mirrors the sky: blend in the sky seen along the reflected ray.
+    for name, mirror in (("water", 0.55), ("puddle", 0.4)):
+        m = h & (hits.class_id == raw(name))
+        if m.any():
+            n_ = hits.normal[m]
+            reflected = dirs[m] - 2.0 * (dirs[m] * n_).sum(1, keepdims=True) * n_
+            rgb[m] = (1 - mirror) * rgb[m] + mirror * appearance.sky(reflected)
     miss = ~h
     rgb[miss] = appearance.sky(dirs[miss])
     label[miss & (dirs[:, 2] >= 0)] = raw("sky")

@@ -113,7 +113,7 @@ def scan(world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.ran
         raise ValueError(f"t_world_lidar must be a 4x4 matrix, got shape {t_world_lidar.shape}")
     d_sensor = model.directions()
     d_world = d_sensor @ t_world_lidar[:3, :3].T
-    hits = world.raycast(t_world_lidar[:3, 3], d_world, model.max_range)
+    hits = world.raycast(t_world_lidar[:3, 3], d_world, model.max_range, grid=(model.columns, model.beams))
     n = len(d_sensor)
     noise = rng.standard_normal(n) * model.range_noise if model.range_noise > 0 else np.zeros(n)
     drop = rng.uniform(size=n) < model.dropout if model.dropout > 0 else np.zeros(n, dtype=bool)

@@ -12,7 +12,7 @@ import numpy as np
 from hybridtrav.sim.geometry import transform
 
 LIDAR_HEIGHT_M = 1.05
-CAMERA_PITCH_DEG = 8.0
+CAMERA_PITCH_DEG = 5.0
 
 
 def t_body_lidar() -> np.ndarray:

@@ -5,9 +5,9 @@ cells, each holding the highest node height of its own tile and its eight neighb
 within ``2**k`` cells (horizontally) of a point in a tile is therefore covered by that tile's value,
 so a ray above it can safely advance until it either moves ``2**k`` cells sideways or descends to
 that height. Rays climb to coarser levels while they are free, drop to finer ones near the ground,
-and at level 0 walk in steps of half a cell, checking the sign of ``z - h(x, y)``; a sign change is
-refined by bisection to ~1e-5 m. The surface hit is the same bilinear surface as
-:meth:`Terrain.height`. Thin ground features narrower than half a cell may be stepped over.
+and at level 0 walk cell by cell: inside one cell the bilinear surface along a ray is a quadratic in
+the ray parameter, so the first crossing is solved in closed form (float64). The surface hit is
+exactly the bilinear surface of :meth:`Terrain.height`; no sampling step can skip a thin ridge.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import numpy as np
 from hybridtrav.sim.terrain import Terrain
 
 _ABOVE_EPS = 1e-4  # metres: a ray this close to a tile maximum counts as touching it
-_BISECTIONS = 14
+_MAX_ITERATIONS = 200_000  # a guard against a stuck ray (never reached in practice: ~400 are used)
 
 
 class HeightfieldTracer:
@@ -69,6 +69,52 @@ class HeightfieldTracer:
         h = self._h
         return (h[k] * (1 - fu) + h[k + 1] * fu) * (1 - fv) + (h[k + nx] * (1 - fu) + h[k + nx + 1] * fu) * fv
 
+    def _cell_segment(self, px, py, pz, dx, dy, dz, cap):
+        """Exact first crossing of rays with the bilinear patch of the cell they are in.
+
+        From points (px, py, pz) (float64) along (dx, dy, dz), follow the ray to where it leaves the
+        current cell (at most ``cap``). Within one cell the surface along the ray is a quadratic in
+        the ray parameter, so the first root of ``z - h`` is solved in closed form. Returns
+        (tau_hit or inf, tau_exit) relative to the start points.
+        """
+        t = self.terrain
+        ny, nx = t.shape
+        res = t.resolution
+        u = np.clip((px - t.origin[0]) / res, 0.0, nx - 1.0)
+        v = np.clip((py - t.origin[1]) / res, 0.0, ny - 1.0)
+        a, b = dx / res, dy / res  # cell units per unit of t
+        # On a cell edge, take the cell the ray moves into (else it would leave at once, forever).
+        iu = np.clip(np.where(a < 0, np.ceil(u) - 1, np.floor(u)).astype(np.int64), 0, nx - 2)
+        iv = np.clip(np.where(b < 0, np.ceil(v) - 1, np.floor(v)).astype(np.int64), 0, ny - 2)
+        u0, v0 = u - iu, v - iv
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tu = np.where(a > 0, (1.0 - u0) / a, np.where(a < 0, -u0 / a, np.inf))
+            tv = np.where(b > 0, (1.0 - v0) / b, np.where(b < 0, -v0 / b, np.inf))
+        tau_exit = np.minimum(np.minimum(tu, tv), cap)
+        k = iv * nx + iu
+        h = self._h
+        h00, h10, h01, h11 = h[k].astype(np.float64), h[k + 1], h[k + nx], h[k + nx + 1]
+        e, f, g = h10 - h00, h01 - h00, h00 - h10 - h01 + h11
+        c0 = pz - (h00 + e * u0 + f * v0 + g * u0 * v0)  # F(0) = z - h at the start
+        c1 = dz - (e * a + f * b + g * (u0 * b + v0 * a))
+        c2 = -g * a * b
+        tau = np.full(len(px), np.inf)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lin = np.abs(c2) < 1e-12
+            r_lin = np.where(c1 < 0, -c0 / c1, np.inf)
+            disc = c1 * c1 - 4.0 * c2 * c0
+            sq = np.sqrt(np.maximum(disc, 0.0))
+            # Numerically stable roots of c2 t^2 + c1 t + c0.
+            q = -0.5 * (c1 + np.copysign(sq, c1))
+            r1, r2 = q / c2, c0 / q
+            r1 = np.where(np.isfinite(r1) & (r1 >= 0), r1, np.inf)
+            r2 = np.where(np.isfinite(r2) & (r2 >= 0), r2, np.inf)
+            r_quad = np.where(disc >= 0, np.minimum(r1, r2), np.inf)
+            tau = np.where(lin, r_lin, r_quad)
+        tau = np.where(c0 <= 0, 0.0, tau)
+        tau = np.where(tau <= tau_exit, tau, np.inf)
+        return tau, tau_exit
+
     def _start_level(self, px: np.ndarray, py: np.ndarray, pz: np.ndarray) -> np.ndarray:
         """The coarsest level whose dilated tile maximum lies below each start point (0 if none)."""
         x0, y0 = self.terrain.origin
@@ -101,11 +147,12 @@ class HeightfieldTracer:
         t_end = np.minimum(tfar.min(axis=1), t_max)
         return t_start, t_end
 
-    def trace(self, origins: np.ndarray, directions: np.ndarray, t_max) -> np.ndarray:
+    def trace(self, origins: np.ndarray, directions: np.ndarray, t_max, t_min=None) -> np.ndarray:
         """Return the ray parameter t (float64, (N,)) of the first ground hit, ``inf`` for no hit.
 
         ``origins`` is (3,) or (N, 3), ``directions`` (N, 3) unit vectors, ``t_max`` a scalar or (N,)
-        limit on t. A ray that starts below the surface hits at its start.
+        limit on t; ``t_min`` (scalar or (N,)) a start known to be above the ground (the search
+        begins there). A ray that starts below the surface hits at its start.
         """
         d = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
         n = len(d)
@@ -113,6 +160,8 @@ class HeightfieldTracer:
         tmax = np.broadcast_to(np.asarray(t_max, dtype=np.float64), (n,))
         result = np.full(n, np.inf)
         t0, t1 = self._entry_exit(o, d, tmax)
+        if t_min is not None:
+            t0 = np.maximum(t0, np.broadcast_to(np.asarray(t_min, dtype=np.float64), (n,)))
         idx = np.nonzero(t0 <= t1)[0]
         ox, oy, oz = o[idx, 0], o[idx, 1], o[idx, 2]
         dx, dy, dz = d[idx, 0], d[idx, 1], d[idx, 2]
@@ -136,12 +185,12 @@ class HeightfieldTracer:
         tiles = self._tiles.astype(f32)
         inv_tiles = (1.0 / self._tiles).astype(f32)
         top_level = self.levels - 1
-        hit_a, hit_b, hit_rows = [], [], []
-        fine_cap = f32(2.0) * res
-        half_res = f32(0.5) * res
+        fine_cap = 4.0 * self.terrain.resolution
         errstate = np.errstate(invalid="ignore", over="ignore")
         errstate.__enter__()
-        while len(idx):
+        for _ in range(_MAX_ITERATIONS):
+            if not len(idx):
+                break
             ox, oy, oz, dx, dy, dz, tend, inv_h, inv_down = st
             px, py, pz = ox + t * dx, oy + t * dy, oz + t * dz
             w = self._widths[level]
@@ -154,38 +203,32 @@ class HeightfieldTracer:
             side_limited = dt_side <= dt_down
             step = np.where(above, np.where(side_limited, dt_side, dt_down), f32(0.0))
             fine = ~above & (level == 0)
-            step = np.where(fine, np.minimum(half_res * inv_h, fine_cap), step)
             t_new = t + step
             # Climb after a free sideways step, descend after landing on a tile's top or touching it.
             level = np.where(above & side_limited, np.minimum(level + 1, top_level), np.maximum(level - 1, 0))
             alive = t_new <= tend
             f_idx = np.nonzero(fine)[0]
             if len(f_idx):
-                tf = t_new[f_idx]
-                zf = oz[f_idx] + tf * dz[f_idx]
-                hf = self._surface(ox[f_idx] + tf * dx[f_idx], oy[f_idx] + tf * dy[f_idx])
-                crossed = (zf <= hf) & (t[f_idx] <= tend[f_idx])
+                # Near the ground: walk cell by cell, solving each cell's crossing exactly.
+                tf = t[f_idx].astype(np.float64)
+                fo = st[:6, f_idx].astype(np.float64)
+                tau, tau_exit = self._cell_segment(
+                    fo[0] + tf * fo[3], fo[1] + tf * fo[4], fo[2] + tf * fo[5], fo[3], fo[4], fo[5], fine_cap
+                )
+                t_hit = tf + tau
+                crossed = np.isfinite(tau) & (t_hit <= tend[f_idx])
+                t_new[f_idx] = (tf + tau_exit + 1e-6 + 5e-7 * tf).astype(f32)  # > 2 float32 ulps: progress
+                alive[f_idx] = t_new[f_idx] <= tend[f_idx]
                 if crossed.any():
                     hit = f_idx[crossed]
-                    hit_a.append(t[hit])
-                    hit_b.append(t_new[hit])
-                    hit_rows.append(np.concatenate([idx[hit][None].astype(np.float64), st[:7, hit]], 0).T)
+                    result[idx[hit]] = t_hit[crossed]
                     alive[hit] = False
             t = t_new
             if not alive.all():
                 keep = np.nonzero(alive)[0]
                 st, t, level, idx = st[:, keep], t[keep], level[keep], idx[keep]
+        else:
+            errstate.__exit__(None, None, None)
+            raise RuntimeError(f"ray caster: {len(idx)} rays not finished after {_MAX_ITERATIONS} steps")
         errstate.__exit__(None, None, None)
-        if hit_rows:
-            rows = np.concatenate(hit_rows).astype(np.float64)
-            ta, tb = np.concatenate(hit_a).astype(np.float64), np.concatenate(hit_b).astype(np.float64)
-            ridx = rows[:, 0].astype(np.int64)
-            rox, roy, roz, rdx, rdy, rdz, rend = rows[:, 1:].T
-            for _ in range(_BISECTIONS):
-                tm = 0.5 * (ta + tb)
-                below = roz + tm * rdz <= self._surface(rox + tm * rdx, roy + tm * rdy)
-                tb = np.where(below, tm, tb)
-                ta = np.where(below, ta, tm)
-            ok = tb <= rend
-            result[ridx[ok]] = tb[ok]
         return result

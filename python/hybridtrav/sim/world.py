@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from hybridtrav.sim.coherence import grid_safe_starts
 from hybridtrav.sim.culling import candidate_pairs
 from hybridtrav.sim.objects import Primitives, column_extent, intersect_pairs
 from hybridtrav.sim.raycast import HeightfieldTracer
@@ -26,7 +27,8 @@ from hybridtrav.sim.semantics import cost_of
 from hybridtrav.sim.terrain import Terrain
 
 DEFAULT_CLEARANCE_M = 1.5
-_PAIR_BUDGET = 4_000_000  # ray x primitive tests per chunk (bounds memory)
+_PAIR_BUDGET = 4_000_000
+_BLOCK = (8, 8)  # rays per shared-approach block in a ray grid  # ray x primitive tests per chunk (bounds memory)
 
 
 @dataclass
@@ -170,9 +172,13 @@ class World:
             ri, ci = np.nonzero(cand)
             yield ri + s, ci
 
-    def raycast(self, origins, directions, max_range: float | np.ndarray) -> RayHits:
+    def raycast(self, origins, directions, max_range: float | np.ndarray, grid: tuple[int, int] | None = None) -> RayHits:
         """First surface hit (ground or obstacle) of rays from ``origins`` ((3,) or (N, 3)) along unit
-        ``directions`` (N, 3), up to ``max_range`` metres (scalar or (N,))."""
+        ``directions`` (N, 3), up to ``max_range`` metres (scalar or (N,)).
+
+        ``grid`` (rows, cols), for rays from one origin laid out row-major in an image-like grid,
+        lets blocks of neighbouring rays share their approach to the ground (same result, faster).
+        """
         d = np.asarray(directions, dtype=np.float64).reshape(-1, 3)
         o = np.asarray(origins, dtype=np.float64)
         if o.shape != (3,) and o.shape != d.shape:
@@ -182,7 +188,10 @@ class World:
             raise ValueError("directions must be unit vectors")
         t_max = np.broadcast_to(np.asarray(max_range, dtype=np.float64), (len(d),)).copy()
         t_obj, j_obj, n_obj = self._obstacle_hits(o, d, t_max)
-        t_ground = self._tracer.trace(o, d, np.minimum(t_max, t_obj))
+        t_min = None
+        if grid is not None and o.ndim == 1 and len(d):
+            t_min = grid_safe_starts(self._tracer, o, d, grid, _BLOCK, float(t_max.max()))
+        t_ground = self._tracer.trace(o, d, np.minimum(t_max, t_obj), t_min)
         ground_first = t_ground <= t_obj
         t = np.where(ground_first, t_ground, t_obj)
         ob = o if o.ndim == 2 else o[None, :]
