@@ -111,7 +111,7 @@ def test_grazing_rays_do_not_step_over_a_thin_spike():
     world = World(t)
     o = np.array([0.0, 0.0, 0.9])
     # Nearly level rays that pass the spike's top (height 1 - 10 r near the node) at various offsets.
-    ys = np.linspace(-0.012, 0.012, 25)
+    ys = np.linspace(-0.0115, 0.0115, 24)  # half-millimetre offsets: no ray exactly tangent
     d = np.stack([np.full_like(ys, 3.0), ys, np.full_like(ys, 0.02)], 1)
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     hits = world.raycast(o, d, 20.0)
@@ -120,7 +120,7 @@ def test_grazing_rays_do_not_step_over_a_thin_spike():
         assert (t_ref is None) == (not hits.hit[k])
         if t_ref is not None:
             assert hits.t[k] == pytest.approx(t_ref, abs=2e-3)
-    assert 8 <= hits.hit.sum() < 25  # only rays within ~8 mm of the tip clip it
+    assert hits.hit.sum() == 16  # the rays within 8 mm of the tip clip it: |y| < 0.008
 
 
 def test_grid_shared_approach_gives_the_same_hits():
