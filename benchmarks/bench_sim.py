@@ -27,8 +27,17 @@ def _best(fn, repeats: int) -> float:
 
 
 def run(ctx) -> list[dict]:
-    from hybridtrav.sim import Appearance, PinholeCamera, drive_poses, generate_world, lidar_scan, mount
-    from hybridtrav.sim import os1_64, render, traversability_truth
+    from hybridtrav.sim import (
+        Appearance,
+        PinholeCamera,
+        drive_poses,
+        generate_world,
+        lidar_scan,
+        mount,
+        os1_64,
+        render,
+        traversability_truth,
+    )
     from hybridtrav.sim import writer as W
     from hybridtrav.sim.sequence import SimConfig, simulate_sequence
 
@@ -45,8 +54,12 @@ def run(ctx) -> list[dict]:
     t_cam = [p @ mount.t_body_camera() for p in poses]
     t_lid = [p @ mount.t_body_lidar() for p in poses]
     picks = [10, 50, 90]
-    r_cam = float(np.median([_best(lambda k=k: render(world, cam, t_cam[k], look, rng), 1) for k in picks]))
-    r_lidar = float(np.median([_best(lambda k=k: lidar_scan(world, os1_64(), t_lid[k], rng), 1) for k in picks]))
+    r_cam = float(
+        np.median([_best(lambda k=k: render(world, cam, t_cam[k], look, rng), 1) for k in picks])
+    )
+    r_lidar = float(
+        np.median([_best(lambda k=k: lidar_scan(world, os1_64(), t_lid[k], rng), 1) for k in picks])
+    )
     r_full = _best(lambda: render(world, full, t_cam[50], look, rng), 1)
     r_truth = _best(lambda: traversability_truth(world), 1)
     view = render(world, cam, t_cam[50], look, rng)
@@ -62,20 +75,76 @@ def run(ctx) -> list[dict]:
     cpu = (after.user - before.user) + (after.children_user - before.children_user) + t_world
     label = f"{frames}-frame OS1-64 + 640x400 camera sequence"
     note = "default 200 m world incl. its generation, 2 worker processes, all files written"
-    rows.append({"figure": f"{label}, wall time", "value": round(wall, 1), "unit": "s",
-                 "target": "< 120 s for 100 frames" if frames == 100 else "", "note": note})  # fmt: skip
-    rows.append({"figure": f"{label}, CPU time (all processes)", "value": round(cpu, 1), "unit": "s",
-                 "target": "", "note": "user time of the parent and its workers"})  # fmt: skip
-    rows.append({"figure": "camera render 640x400 (one frame)", "value": round(r_cam, 3), "unit": "s",
-                 "target": "", "note": "256k rays, median of 3 drive frames, one process"})  # fmt: skip
-    rows.append({"figure": "camera render 1920x1200 (one frame)", "value": round(r_full, 3), "unit": "s",
-                 "target": "", "note": "2.3M rays, RELLIS-3D full resolution, one process"})  # fmt: skip
-    rows.append({"figure": "OS1-64 scan (one frame)", "value": round(r_lidar, 3), "unit": "s",
-                 "target": "", "note": "131,072 rays, median of 3 drive frames, one process"})  # fmt: skip
-    rows.append({"figure": "encode + write one frame (lower bound)", "value": round(r_write, 3), "unit": "s",
-                 "target": "", "note": "JPEG, PNG, .bin, .label of a 640x400 frame, no simulation"})  # fmt: skip
-    rows.append({"figure": "world generation (200 m x 200 m, 0.1 m)", "value": round(t_world, 2), "unit": "s",
-                 "target": "", "note": "4M terrain nodes + obstacles + ray-caster pyramid"})  # fmt: skip
-    rows.append({"figure": "traversability truth raster", "value": round(r_truth, 2), "unit": "s",
-                 "target": "", "note": "2001 x 2001 nodes"})  # fmt: skip
+    rows.append(
+        {
+            "figure": f"{label}, wall time",
+            "value": round(wall, 1),
+            "unit": "s",
+            "target": "< 120 s for 100 frames" if frames == 100 else "",
+            "note": note,
+        }
+    )
+    rows.append(
+        {
+            "figure": f"{label}, CPU time (all processes)",
+            "value": round(cpu, 1),
+            "unit": "s",
+            "target": "",
+            "note": "user time of the parent and its workers",
+        }
+    )
+    rows.append(
+        {
+            "figure": "camera render 640x400 (one frame)",
+            "value": round(r_cam, 3),
+            "unit": "s",
+            "target": "",
+            "note": "256k rays, median of 3 drive frames, one process",
+        }
+    )
+    rows.append(
+        {
+            "figure": "camera render 1920x1200 (one frame)",
+            "value": round(r_full, 3),
+            "unit": "s",
+            "target": "",
+            "note": "2.3M rays, RELLIS-3D full resolution, one process",
+        }
+    )
+    rows.append(
+        {
+            "figure": "OS1-64 scan (one frame)",
+            "value": round(r_lidar, 3),
+            "unit": "s",
+            "target": "",
+            "note": "131,072 rays, median of 3 drive frames, one process",
+        }
+    )
+    rows.append(
+        {
+            "figure": "encode + write one frame (lower bound)",
+            "value": round(r_write, 3),
+            "unit": "s",
+            "target": "",
+            "note": "JPEG, PNG, .bin, .label of a 640x400 frame, no simulation",
+        }
+    )
+    rows.append(
+        {
+            "figure": "world generation (200 m x 200 m, 0.1 m)",
+            "value": round(t_world, 2),
+            "unit": "s",
+            "target": "",
+            "note": "4M terrain nodes + obstacles + ray-caster pyramid",
+        }
+    )
+    rows.append(
+        {
+            "figure": "traversability truth raster",
+            "value": round(r_truth, 2),
+            "unit": "s",
+            "target": "",
+            "note": "2001 x 2001 nodes",
+        }
+    )
     return rows

@@ -10,7 +10,6 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-
 from hybridtrav import ontology
 from hybridtrav.sim import (
     Appearance,
@@ -28,8 +27,11 @@ def birdseye(world, pose_xy, half_extent: float = 60.0, pixels: int = 900) -> np
     ys = np.linspace(pose_xy[1] + half_extent, pose_xy[1] - half_extent, pixels)
     gx, gy = np.meshgrid(xs, ys)
     cls = world.class_at(gx, gy)
-    normal = world.terrain.normal(gx, gy)
-    shade = 0.55 + 0.45 * np.clip(normal @ np.array([-0.5, 0.5, 0.7]) / np.linalg.norm([-0.5, 0.5, 0.7]), 0, 1)
+    gxs, gys = world.terrain.gradient(gx, gy)
+    normal = np.stack([-3 * gxs, -3 * gys, np.ones_like(gxs)], -1)  # relief exaggerated 3x
+    normal /= np.linalg.norm(normal, axis=-1, keepdims=True)
+    light = np.array([-0.5, 0.5, 0.7]) / np.linalg.norm([-0.5, 0.5, 0.7])
+    shade = 0.35 + 0.65 * np.clip(normal @ light, 0, 1)
     rgb = ontology.colorize(cls).astype(np.float64) * shade[..., None]
     return np.clip(rgb, 0, 255).astype(np.uint8)
 
@@ -38,7 +40,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--frame", type=int, default=30)
-    parser.add_argument("--width", type=int, default=960)
+    parser.add_argument("--width", type=int, default=640)
     parser.add_argument("--out", type=Path, default=Path("docs/images"))
     args = parser.parse_args()
     world = generate_world(args.seed)
@@ -49,7 +51,10 @@ def main() -> None:
     view = render(world, camera, pose_cam, Appearance(rng), rng)
     args.out.mkdir(parents=True, exist_ok=True)
     cv2.imwrite(str(args.out / "sim_frame.png"), cv2.cvtColor(view.rgb, cv2.COLOR_RGB2BGR))
-    cv2.imwrite(str(args.out / "sim_label.png"), cv2.cvtColor(ontology.colorize(view.label), cv2.COLOR_RGB2BGR))
+    cv2.imwrite(
+        str(args.out / "sim_label.png"),
+        cv2.cvtColor(ontology.colorize(view.label), cv2.COLOR_RGB2BGR),
+    )
     top = birdseye(world, poses[args.frame][:2, 3] + np.array([20.0, 0.0]))
     # Mark the drive: the poses so far as white dots.
     for p in drive_poses(world, 200)[::5]:

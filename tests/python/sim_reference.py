@@ -16,7 +16,12 @@ def bilinear(heights: np.ndarray, origin, res: float, x: np.ndarray, y: np.ndarr
     i, j = np.floor(u).astype(int), np.floor(v).astype(int)
     a, b = u - i, v - j
     h = heights.astype(np.float64)
-    return h[j, i] * (1 - a) * (1 - b) + h[j, i + 1] * a * (1 - b) + h[j + 1, i] * (1 - a) * b + h[j + 1, i + 1] * a * b
+    return (
+        h[j, i] * (1 - a) * (1 - b)
+        + h[j, i + 1] * a * (1 - b)
+        + h[j + 1, i] * (1 - a) * b
+        + h[j + 1, i + 1] * a * b
+    )
 
 
 def inside_primitives(prims, p: np.ndarray) -> np.ndarray:
@@ -49,8 +54,14 @@ def march(world, origin, direction, max_t: float, step: float = 0.005):
     nx_, ny_ = terr.heights.shape[1], terr.heights.shape[0]
     inb = (p[:, 0] >= x0) & (p[:, 0] <= x0 + (nx_ - 1) * terr.resolution)
     inb &= (p[:, 1] >= y0) & (p[:, 1] <= y0 + (ny_ - 1) * terr.resolution)
-    below = inb & (p[:, 2] <= bilinear(terr.heights, terr.origin, terr.resolution, p[:, 0], p[:, 1]))
-    prim = inside_primitives(world.primitives, p) if len(world.primitives.kind) else np.full(len(p), -1)
+    below = inb & (
+        p[:, 2] <= bilinear(terr.heights, terr.origin, terr.resolution, p[:, 0], p[:, 1])
+    )
+    prim = (
+        inside_primitives(world.primitives, p)
+        if len(world.primitives.kind)
+        else np.full(len(p), -1)
+    )
     hit = below | (prim >= 0)
     if not hit.any():
         return None, None, -1
@@ -60,7 +71,20 @@ def march(world, origin, direction, max_t: float, step: float = 0.005):
     return float(t[k]), "ground", -1
 
 
-def ground_class_nearest(terrain, x: float, y: float) -> int:
-    i = int(round((x - terrain.origin[0]) / terrain.resolution))
-    j = int(round((y - terrain.origin[1]) / terrain.resolution))
-    return int(terrain.classes[j, i])
+def ground_class_vote(terrain, x: float, y: float) -> int:
+    """Scalar bilinear vote: each class sums the weights of its corner nodes; the largest wins."""
+    u = (x - terrain.origin[0]) / terrain.resolution
+    v = (y - terrain.origin[1]) / terrain.resolution
+    i, j = int(np.floor(u)), int(np.floor(v))
+    a, b = u - i, v - j
+    corners = [
+        ((j, i), (1 - a) * (1 - b)),
+        ((j, i + 1), a * (1 - b)),
+        ((j + 1, i), (1 - a) * b),
+        ((j + 1, i + 1), a * b),
+    ]
+    scores: dict[int, float] = {}
+    for (jj, ii), w in corners:
+        c = int(terrain.classes[jj, ii])
+        scores[c] = scores.get(c, 0.0) + w
+    return max(scores, key=lambda c: scores[c])

@@ -4,13 +4,21 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sim_reference import ground_class_nearest, march
-
 from hybridtrav import ontology
-from hybridtrav.sim import Appearance, PinholeCamera, Primitives, World, flat_terrain, generate_world, mount, render
+from hybridtrav.sim import (
+    Appearance,
+    PinholeCamera,
+    Primitives,
+    World,
+    flat_terrain,
+    generate_world,
+    mount,
+    render,
+)
 from hybridtrav.sim.drive import drive_poses
 from hybridtrav.sim.geometry import transform
 from hybridtrav.sim.objects import BOX
+from sim_reference import ground_class_vote, march
 
 SKY = ontology.by_name("sky").raw_id
 
@@ -55,10 +63,12 @@ def test_occlusion_depth_and_sky_on_a_box_in_front_of_a_plane():
     rng = np.random.default_rng(0)
     view = render(world, cam, _level_camera_pose(1.0), Appearance(rng), rng)
     # The box's face spans y in [-1, 1], z in [0, 2]: project its centre (7.5, 0, 1) = camera (0, 0, 7.5).
-    u, v = int(round(cam.cx)), int(round(cam.cy))
+    u, v = round(cam.cx), round(cam.cy)
     assert view.label[v, u] == vehicle
     ray = cam.pixel_rays()[v * 96 + u]
-    assert view.depth[v, u] == pytest.approx(7.5 / ray[2], abs=1e-5)  # distance along the ray to x = 7.5
+    assert view.depth[v, u] == pytest.approx(
+        7.5 / ray[2], abs=1e-5
+    )  # distance along the ray to x = 7.5
     assert view.label[0, 0] == SKY and view.label[-1, 0] == ontology.by_name("grass").raw_id
     # Pixels of the box region (face projected by hand) are all vehicle.
     half_w = cam.fx * 1.0 / 7.5
@@ -91,9 +101,11 @@ def test_label_pixels_match_an_independent_ray_cast(small_scene):
             expected = int(world.primitives.class_id[index])
         else:
             p = pose[:3, 3] + t * d
-            expected = ground_class_nearest(world.terrain, p[0], p[1])
+            expected = ground_class_vote(world.terrain, p[0], p[1])
         agree += int(view.label[v, u]) == expected
-    assert agree >= 0.98 * len(picks)  # misses allowed only where the reference steps over a class edge
+    assert agree >= 0.98 * len(
+        picks
+    )  # misses allowed only where the reference steps over a class edge
 
 
 def test_render_is_deterministic_and_shows_several_classes(small_scene):

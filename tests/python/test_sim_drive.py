@@ -4,8 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from hybridtrav.sim import World, drive_poses, flat_terrain, generate_world, mount, simulate_odometry
+from hybridtrav.sim import (
+    World,
+    drive_poses,
+    flat_terrain,
+    generate_world,
+    mount,
+    simulate_odometry,
+)
 from hybridtrav.sim.drive import body_pose, stamps
 from hybridtrav.sim.geometry import euler_from_rotation, invert
 from hybridtrav.sim.terrain import Terrain
@@ -24,7 +30,7 @@ def test_drive_moves_at_speed_on_the_true_surface():
 
 def test_body_attitude_follows_a_tilted_plane():
     xs = np.arange(101) * 0.1 - 5
-    gx, gy = np.meshgrid(xs, xs)
+    gx, _gy = np.meshgrid(xs, xs)
     slope = np.tan(np.radians(10.0))
     t = Terrain(slope * gx, np.full(gx.shape, 3, np.uint8), (-5.0, -5.0), 0.1)
     world = World(t)
@@ -34,7 +40,9 @@ def test_body_attitude_follows_a_tilted_plane():
     assert pitch == pytest.approx(-np.radians(10.0), abs=1e-6)  # nose up climbing +x
     assert roll == pytest.approx(0.0, abs=1e-9)
     roll, pitch, yaw = euler_from_rotation(body_pose(world, 0.0, 0.0, np.pi / 2)[:3, :3])
-    assert roll == pytest.approx(-np.radians(10.0), abs=1e-3)  # facing +y: the left (-x) side is lower
+    assert roll == pytest.approx(
+        -np.radians(10.0), abs=1e-3
+    )  # facing +y: the left (-x) side is lower
     assert yaw == pytest.approx(np.pi / 2)
 
 
@@ -81,5 +89,7 @@ def test_odometry_drifts_and_its_covariance_is_consistent():
         e = _error(o[-1], true[-1])
         nees.append(e @ np.linalg.solve(c[-1], e))
     assert 5.0 < np.mean(nees) < 7.0
-    drift = np.linalg.norm(simulate_odometry(true, np.random.default_rng(3))[0][-1, :2, 3] - true[-1, :2, 3])
+    drift = np.linalg.norm(
+        simulate_odometry(true, np.random.default_rng(3))[0][-1, :2, 3] - true[-1, :2, 3]
+    )
     assert drift > 1e-3

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hybridtrav import ontology
 from hybridtrav.sim import Primitives, World, flat_terrain, lidar_scan, os1_64, vlp_32c
 from hybridtrav.sim.geometry import rotation_from_euler, transform
@@ -20,13 +19,19 @@ def _pose(z: float, roll=0.0, pitch=0.0, yaw=0.0) -> np.ndarray:
 def test_beam_patterns_match_the_sensors():
     os1, vlp = os1_64(), vlp_32c()
     assert os1.beams == 64 and os1.columns == 2048 and len(os1.directions()) == 131072
-    assert max(os1.elevations_deg) == pytest.approx(16.6) and min(os1.elevations_deg) == pytest.approx(-16.6)
+    assert max(os1.elevations_deg) == pytest.approx(16.6) and min(
+        os1.elevations_deg
+    ) == pytest.approx(-16.6)
     np.testing.assert_allclose(np.diff(os1.elevations_deg), -33.2 / 63)
     assert vlp.beams == 32 and max(vlp.elevations_deg) == 15.0 and min(vlp.elevations_deg) == -25.0
     spacing = -np.diff(vlp.elevations_deg)
-    assert spacing.min() == pytest.approx(1 / 3, abs=0.01) and spacing.max() > 9  # dense near the horizon
+    assert (
+        spacing.min() == pytest.approx(1 / 3, abs=0.01) and spacing.max() > 9
+    )  # dense near the horizon
     d = os1.directions().reshape(2048, 64, 3)
-    np.testing.assert_allclose(d[0, 0], [np.cos(np.radians(16.6)), 0, np.sin(np.radians(16.6))], atol=1e-12)
+    np.testing.assert_allclose(
+        d[0, 0], [np.cos(np.radians(16.6)), 0, np.sin(np.radians(16.6))], atol=1e-12
+    )
     assert d[512, 32, 1] < -0.99  # a quarter turn later the column looks to the right (-y)
 
 
@@ -61,13 +66,19 @@ def test_noise_free_scan_is_exact_and_tilted_sensor_is_handled():
 def test_dropout_and_max_range():
     world = World(flat_terrain(300.0, 0.1, height=0.0))
     full = lidar_scan(world, vlp_32c(range_noise=0.0), _pose(1.5), np.random.default_rng(1))
-    dropped = lidar_scan(world, vlp_32c(range_noise=0.0, dropout=0.3), _pose(1.5), np.random.default_rng(1))
+    dropped = lidar_scan(
+        world, vlp_32c(range_noise=0.0, dropout=0.3), _pose(1.5), np.random.default_rng(1)
+    )
     assert dropped.valid.sum() / full.valid.sum() == pytest.approx(0.7, abs=0.02)
-    short = lidar_scan(world, vlp_32c(range_noise=0.0, max_range=10.0), _pose(1.5), np.random.default_rng(1))
+    short = lidar_scan(
+        world, vlp_32c(range_noise=0.0, max_range=10.0), _pose(1.5), np.random.default_rng(1)
+    )
     assert short.range[short.valid].max() <= 10.0
     # Beams reach the plane at 1.5 / tan(-el); those farther than 10 m are gone.
     el = -np.asarray(vlp_32c().elevations_deg)
-    reach = np.where(el > 0, 1.5 / np.tan(np.radians(np.maximum(el, 1e-9))) / np.cos(np.radians(el)), np.inf)
+    reach = np.where(
+        el > 0, 1.5 / np.tan(np.radians(np.maximum(el, 1e-9))) / np.cos(np.radians(el)), np.inf
+    )
     expected = np.tile(reach <= 10.0, 1800)
     np.testing.assert_array_equal(short.valid, expected)
 

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sim_reference import march
-
 from hybridtrav import ontology
 from hybridtrav.sim import Primitives, Terrain, World, flat_terrain
 from hybridtrav.sim.noise import fractal_field
 from hybridtrav.sim.objects import BOX, CYLINDER, ELLIPSOID
+from sim_reference import march
 
 TREE, FENCE, BUSH = (ontology.by_name(n).raw_id for n in ("tree", "fence", "bush"))
 
@@ -32,7 +31,7 @@ def test_ground_hits_match_a_scalar_reference_marcher():
     hits = world.raycast(origin, dirs, 25.0)
     agree = 0
     for k in range(len(dirs)):
-        t_ref, kind, _ = march(world, origin, dirs[k], 25.0, step=0.002)
+        t_ref, _kind, _ = march(world, origin, dirs[k], 25.0, step=0.002)
         if t_ref is None:
             agree += not hits.hit[k]
         else:
@@ -48,9 +47,13 @@ def test_vertical_and_horizontal_rays_on_a_flat_plane():
     down = world.raycast(np.array([0.3, -0.7, 4.0]), np.array([[0.0, 0.0, -1.0]]), 10.0)
     assert down.t[0] == pytest.approx(2.75, abs=1e-4)
     np.testing.assert_allclose(down.normal[0], [0, 0, 1], atol=1e-9)
-    level = world.raycast(np.array([0.0, 0.0, 2.0]), np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]), 50.0)
+    level = world.raycast(
+        np.array([0.0, 0.0, 2.0]), np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]]), 50.0
+    )
     assert not level.hit.any()
-    slant = world.raycast(np.zeros(3) + [0, 0, 2.25], np.array([[np.sqrt(0.5), 0.0, -np.sqrt(0.5)]]), 50.0)
+    slant = world.raycast(
+        np.zeros(3) + [0, 0, 2.25], np.array([[np.sqrt(0.5), 0.0, -np.sqrt(0.5)]]), 50.0
+    )
     assert slant.t[0] == pytest.approx(np.sqrt(2.0), abs=1e-4)
     short = world.raycast(np.array([0.0, 0.0, 4.0]), np.array([[0.0, 0.0, -1.0]]), 2.0)
     assert not short.hit[0]
@@ -74,7 +77,10 @@ def test_primitive_hits_are_exact_and_stop_the_ray():
     assert top.t[0] == pytest.approx(5.0) and top.class_id[0] == TREE
     # Yawed box: a wall at 45 degrees (thin local y axis = (-1, 1)/sqrt 2), hit along its normal
     # from 2 m away: the near face is 2 - 0.1 = 1.9 m ahead.
-    yawed = World(flat_terrain(30.0, 0.1), Primitives.from_rows([(BOX, FENCE, (2.0, 2.0, 1.0), (3.0, 0.1, 1.0), np.pi / 4)]))
+    yawed = World(
+        flat_terrain(30.0, 0.1),
+        Primitives.from_rows([(BOX, FENCE, (2.0, 2.0, 1.0), (3.0, 0.1, 1.0), np.pi / 4)]),
+    )
     axis_y = np.array([-np.sqrt(0.5), np.sqrt(0.5), 0.0])
     start = np.array([2.0, 2.0, 1.0]) + 2.0 * axis_y
     oblique = yawed.raycast(start, -axis_y[None, :], 20.0)
@@ -83,7 +89,10 @@ def test_primitive_hits_are_exact_and_stop_the_ray():
 
 
 def test_per_ray_origins_give_the_same_hits_as_one_origin():
-    rows = [(ELLIPSOID, BUSH, (3.0, 1.0, 0.5), (1.0, 1.0, 0.8), 0.3), (CYLINDER, TREE, (-2.0, 2.0, 1.5), (0.3, 0.3, 1.5), 0.0)]
+    rows = [
+        (ELLIPSOID, BUSH, (3.0, 1.0, 0.5), (1.0, 1.0, 0.8), 0.3),
+        (CYLINDER, TREE, (-2.0, 2.0, 1.5), (0.3, 0.3, 1.5), 0.0),
+    ]
     world = World(_rough_world().terrain, Primitives.from_rows(rows))
     rng = np.random.default_rng(2)
     d = rng.normal(size=(500, 3))
@@ -116,7 +125,7 @@ def test_grazing_rays_do_not_step_over_a_thin_spike():
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     hits = world.raycast(o, d, 20.0)
     for k in range(len(d)):
-        t_ref, kind, _ = march(world, o, d[k], 20.0, step=0.0005)
+        t_ref, _kind, _ = march(world, o, d[k], 20.0, step=0.0005)
         assert (t_ref is None) == (not hits.hit[k])
         if t_ref is not None:
             assert hits.t[k] == pytest.approx(t_ref, abs=2e-3)
@@ -131,5 +140,7 @@ def test_grid_shared_approach_gives_the_same_hits():
     d = os1_64().directions()
     plain = world.raycast(o, d, 60.0)
     shared = world.raycast(o, d, 60.0, grid=(2048, 64))
-    np.testing.assert_allclose(np.where(plain.hit, plain.t, -1), np.where(shared.hit, shared.t, -1), atol=1e-4)
+    np.testing.assert_allclose(
+        np.where(plain.hit, plain.t, -1), np.where(shared.hit, shared.t, -1), atol=1e-4
+    )
     np.testing.assert_array_equal(plain.class_id, shared.class_id)

@@ -4,9 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from hybridtrav import ontology
-from hybridtrav.sim import Primitives, RobotLimits, Terrain, World, flat_terrain, traversability_truth
+from hybridtrav.sim import (
+    Primitives,
+    RobotLimits,
+    Terrain,
+    World,
+    flat_terrain,
+    traversability_truth,
+)
 from hybridtrav.sim.objects import CYLINDER, ELLIPSOID
 
 GRASS = ontology.by_name("grass").raw_id
@@ -14,7 +20,7 @@ GRASS = ontology.by_name("grass").raw_id
 
 def _plane(slope_deg: float) -> World:
     xs = np.arange(101) * 0.1
-    gx, gy = np.meshgrid(xs, xs)
+    gx, _gy = np.meshgrid(xs, xs)
     h = np.tan(np.radians(slope_deg)) * gx
     return World(Terrain(h, np.full(gx.shape, GRASS, np.uint8), (0.0, 0.0), 0.1))
 
@@ -30,7 +36,9 @@ def test_flat_grass_costs_its_semantic_cost():
 def test_slope_limit():
     assert not traversability_truth(_plane(25.0)).lethal.any()
     steep = traversability_truth(_plane(35.0))
-    assert steep.lethal[5:-5, 5:-5].all()  # the border rows use one-sided (edge-replicated) differences
+    assert steep.lethal[
+        5:-5, 5:-5
+    ].all()  # the border rows use one-sided (edge-replicated) differences
     np.testing.assert_allclose(steep.slope_deg[5:-5, 5:-5], 35.0, atol=1e-3)
 
 
@@ -46,8 +54,10 @@ def test_step_limit_marks_the_edge_of_a_ledge_only():
 
 
 def test_obstacles_in_the_height_band_are_lethal_bush_is_costly():
-    rows = [(CYLINDER, ontology.by_name("tree").raw_id, (2.0, 2.0, 2.0), (0.3, 0.3, 2.0), 0.0),
-            (ELLIPSOID, ontology.by_name("bush").raw_id, (-2.0, -2.0, 0.3), (0.8, 0.8, 0.6), 0.0)]  # fmt: skip
+    rows = [
+        (CYLINDER, ontology.by_name("tree").raw_id, (2.0, 2.0, 2.0), (0.3, 0.3, 2.0), 0.0),
+        (ELLIPSOID, ontology.by_name("bush").raw_id, (-2.0, -2.0, 0.3), (0.8, 0.8, 0.6), 0.0),
+    ]
     truth = traversability_truth(World(flat_terrain(10.0, 0.1), Primitives.from_rows(rows)))
     assert truth.at(2.0, 2.0) == 1.0
     assert truth.at(-2.0, -2.0) == pytest.approx(0.8)  # bush: cost 0.8, not lethal

@@ -5,7 +5,6 @@ from __future__ import annotations
 import cv2
 import numpy as np
 import pytest
-
 from hybridtrav import ontology
 from hybridtrav.sim import Primitives, Terrain, World, flat_terrain, generate_world
 from hybridtrav.sim.objects import BOX, CYLINDER, ELLIPSOID
@@ -27,7 +26,9 @@ def test_bilinear_height_reproduces_a_plane_exactly():
     gxv, gyv = t.gradient(x, y)
     np.testing.assert_allclose(gxv, 0.3, atol=1e-5)
     np.testing.assert_allclose(gyv, -0.2, atol=1e-5)
-    np.testing.assert_allclose(t.slope_deg(x, y), np.degrees(np.arctan(np.hypot(0.3, 0.2))), atol=1e-3)
+    np.testing.assert_allclose(
+        t.slope_deg(x, y), np.degrees(np.arctan(np.hypot(0.3, 0.2))), atol=1e-3
+    )
 
 
 def test_bilinear_height_between_four_nodes_by_hand():
@@ -37,13 +38,23 @@ def test_bilinear_height_between_four_nodes_by_hand():
     assert t.height(10.25, 20.5) == pytest.approx(1.375)
 
 
-def test_class_is_that_of_the_nearest_node_and_obstacles_win():
+def test_bilinear_class_vote_by_hand():
+    grass, mud = ontology.by_name("grass").raw_id, ontology.by_name("mud").raw_id
+    c = np.array([[mud, grass], [grass, grass]], dtype=np.uint8)  # mud at node (0, 0) only
+    t = Terrain(np.zeros((2, 2)), c, (0.0, 0.0), 1.0)
+    # mud's weight (1 - x)(1 - y) beats grass's 1 - (1 - x)(1 - y) where (1 - x)(1 - y) > 1/2.
+    assert int(t.ground_class(0.2, 0.2)) == mud  # 0.64
+    assert int(t.ground_class(0.3, 0.3)) == grass  # 0.49
+    assert int(t.ground_class(0.0, 0.29)) == mud and int(t.ground_class(0.0, 0.51)) == grass
+
+
+def test_class_vote_and_obstacles_win():
     t = flat_terrain(10.0, 0.5, height=0.0, class_id=ontology.by_name("grass").raw_id)
     t.classes[10, 10] = ontology.by_name("mud").raw_id  # node at (0, 0)
     tree = ontology.by_name("tree").raw_id
     prims = Primitives.from_rows([(CYLINDER, tree, (2.0, 2.0, 1.0), (0.3, 0.3, 1.0), 0.0)])
     w = World(t, prims)
-    assert int(w.class_at(0.2, -0.2)) == ontology.by_name("mud").raw_id
+    assert int(w.class_at(0.1, -0.1)) == ontology.by_name("mud").raw_id  # mud weight 0.8 * 0.8
     assert int(w.class_at(0.3, 0.0)) == ontology.by_name("grass").raw_id
     assert int(w.class_at(2.0, 2.0)) == tree
     assert int(w.ground_class(2.0, 2.0)) == ontology.by_name("grass").raw_id
@@ -52,10 +63,14 @@ def test_class_is_that_of_the_nearest_node_and_obstacles_win():
 
 def test_high_canopy_is_not_an_obstacle_but_a_low_bush_is():
     t = flat_terrain(10.0, 0.1)
-    rows = [(ELLIPSOID, ontology.by_name("tree").raw_id, (0.0, 0.0, 4.0), (2.0, 2.0, 1.5), 0.0),
-            (ELLIPSOID, ontology.by_name("bush").raw_id, (3.0, 3.0, 0.3), (0.6, 0.6, 0.5), 0.0)]  # fmt: skip
+    rows = [
+        (ELLIPSOID, ontology.by_name("tree").raw_id, (0.0, 0.0, 4.0), (2.0, 2.0, 1.5), 0.0),
+        (ELLIPSOID, ontology.by_name("bush").raw_id, (3.0, 3.0, 0.3), (0.6, 0.6, 0.5), 0.0),
+    ]
     w = World(t, Primitives.from_rows(rows))
-    assert int(w.class_at(0.5, 0.5)) == ontology.by_name("grass").raw_id  # canopy underside at 2.5 m
+    assert (
+        int(w.class_at(0.5, 0.5)) == ontology.by_name("grass").raw_id
+    )  # canopy underside at 2.5 m
     assert int(w.class_at(3.0, 3.0)) == ontology.by_name("bush").raw_id
 
 
@@ -67,7 +82,11 @@ def test_thin_fence_rail_still_marks_nodes():
 
 
 def test_same_seed_same_world_other_seed_differs():
-    a, b, c = generate_world(3, size=40.0), generate_world(3, size=40.0), generate_world(4, size=40.0)
+    a, b, c = (
+        generate_world(3, size=40.0),
+        generate_world(3, size=40.0),
+        generate_world(4, size=40.0),
+    )
     np.testing.assert_array_equal(a.terrain.heights, b.terrain.heights)
     np.testing.assert_array_equal(a.terrain.classes, b.terrain.classes)
     np.testing.assert_array_equal(a.primitives.center, b.primitives.center)
@@ -75,9 +94,25 @@ def test_same_seed_same_world_other_seed_differs():
 
 
 def test_default_world_has_every_required_class(big_world):
-    present = set(np.unique(big_world.class_raster()).tolist()) | set(big_world.primitives.class_id.tolist())
-    for name in ("grass", "dirt", "mud", "puddle", "water", "bush", "tree", "rubble", "asphalt", "concrete",
-                 "fence", "log", "person", "vehicle"):  # fmt: skip
+    present = set(np.unique(big_world.class_raster()).tolist()) | set(
+        big_world.primitives.class_id.tolist()
+    )
+    for name in (
+        "grass",
+        "dirt",
+        "mud",
+        "puddle",
+        "water",
+        "bush",
+        "tree",
+        "rubble",
+        "asphalt",
+        "concrete",
+        "fence",
+        "log",
+        "person",
+        "vehicle",
+    ):
         assert ontology.by_name(name).raw_id in present, name
     x0, y0, x1, y1 = big_world.terrain.bounds
     assert x1 - x0 >= 200.0 and y1 - y0 >= 200.0
@@ -88,7 +123,10 @@ def test_default_world_slopes_span_flat_to_steep(big_world):
     slope = big_world.terrain.slope_deg(*np.meshgrid(g, g))
     assert (slope < 2.0).mean() > 0.05
     hill = next(f for f in big_world.features if f["name"] == "steep_hill")
-    gx, gy = np.meshgrid(np.linspace(hill["x"] - 25, hill["x"] + 25, 300), np.linspace(hill["y"] - 25, hill["y"] + 25, 300))
+    gx, gy = np.meshgrid(
+        np.linspace(hill["x"] - 25, hill["x"] + 25, 300),
+        np.linspace(hill["y"] - 25, hill["y"] + 25, 300),
+    )
     assert big_world.terrain.slope_deg(gx, gy).max() > 35.0
 
 
@@ -107,8 +145,8 @@ def test_puddles_are_flat_and_below_their_surroundings(big_world):
     puddle = ontology.by_name("puddle").raw_id
     t = big_world.terrain
     for f in (f for f in big_world.features if f["name"] == "puddle"):
-        j = int(round((f["y"] - t.origin[1]) / t.resolution))
-        i = int(round((f["x"] - t.origin[0]) / t.resolution))
+        j = round((f["y"] - t.origin[1]) / t.resolution)
+        i = round((f["x"] - t.origin[0]) / t.resolution)
         win = (slice(j - 40, j + 41), slice(i - 40, i + 41))
         inside = t.classes[win] == puddle
         assert inside.sum() > 50
@@ -129,3 +167,13 @@ def test_bad_inputs_are_refused():
         Terrain(np.zeros((3, 3)), np.zeros((2, 2), np.uint8), (0, 0), 0.1)
     with pytest.raises(ValueError, match="half sizes"):
         Primitives.from_rows([(BOX, 8, (0, 0, 0), (1, 0, 1), 0.0)])
+
+
+def test_public_names_resolve():
+    import hybridtrav.sim as sim
+
+    assert sorted(sim.__all__) == sorted(sim._LAZY)
+    for name in sim.__all__:
+        assert getattr(sim, name) is not None
+    with pytest.raises(AttributeError):
+        sim.no_such_name  # noqa: B018

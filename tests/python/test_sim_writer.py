@@ -9,12 +9,11 @@ import cv2
 import numpy as np
 import pytest
 import yaml
-from typer.testing import CliRunner
-
 from hybridtrav.cli import app
 from hybridtrav.sim import SimConfig, mount, simulate_sequence
 from hybridtrav.sim import writer as W
 from hybridtrav.sim.geometry import rotation_from_quaternion
+from typer.testing import CliRunner
 
 CONFIG = SimConfig(seed=1, frames=3, size=40.0, width=96, height=60, workers=1, velodyne=True)
 
@@ -27,19 +26,37 @@ def sequence(tmp_path_factory) -> Path:
 
 
 def _digest(folder: Path) -> dict[str, str]:
-    return {str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
-            for p in sorted(folder.rglob("*")) if p.is_file()}  # fmt: skip
+    return {
+        str(p.relative_to(folder)): hashlib.sha256(p.read_bytes()).hexdigest()
+        for p in sorted(folder.rglob("*"))
+        if p.is_file()
+    }
 
 
 def test_layout_and_names(sequence):
     images = sorted((sequence / W.CAMERA_DIR).iterdir())
     assert [p.name for p in images] == [
-        "frame000000-1700000000_000.jpg", "frame000001-1700000000_100.jpg", "frame000002-1700000000_200.jpg"]  # fmt: skip
+        "frame000000-1700000000_000.jpg",
+        "frame000001-1700000000_100.jpg",
+        "frame000002-1700000000_200.jpg",
+    ]
     labels = sorted((sequence / W.LABEL_DIR).iterdir())
     assert [p.stem for p in labels] == [p.stem for p in images]
-    assert sorted(p.name for p in (sequence / W.OS1_DIR).iterdir()) == ["000000.bin", "000001.bin", "000002.bin"]
-    for name in ("poses.txt", "camera_info.txt", "transforms.yaml", "odometry.txt", "ground_truth.npz",
-                 "sim_meta.yaml", "times.txt", "poses_body.txt"):  # fmt: skip
+    assert sorted(p.name for p in (sequence / W.OS1_DIR).iterdir()) == [
+        "000000.bin",
+        "000001.bin",
+        "000002.bin",
+    ]
+    for name in (
+        "poses.txt",
+        "camera_info.txt",
+        "transforms.yaml",
+        "odometry.txt",
+        "ground_truth.npz",
+        "sim_meta.yaml",
+        "times.txt",
+        "poses_body.txt",
+    ):
         assert (sequence / name).is_file(), name
     assert not [p for p in sequence.rglob(".*")]  # no temporary files left behind
 
@@ -64,17 +81,25 @@ def test_files_load_like_the_real_sample(sequence, rellis_sample_dir):
     sim_tf = yaml.safe_load((sequence / "transforms.yaml").read_text())
     key = "os1_cloud_node-pylon_camera_node"
     assert set(sim_tf) == set(real_tf) == {key}
-    assert set(sim_tf[key]["q"]) == set(real_tf[key]["q"]) and set(sim_tf[key]["t"]) == set(real_tf[key]["t"])
+    assert set(sim_tf[key]["q"]) == set(real_tf[key]["q"]) and set(sim_tf[key]["t"]) == set(
+        real_tf[key]["t"]
+    )
     real_k = (rellis_sample_dir / "camera_info.txt").read_text().split()
     sim_k = [float(v) for v in (sequence / "camera_info.txt").read_text().split()]
     assert len(sim_k) == len(real_k) == 4 and sim_k[0] == pytest.approx(2813.643275 * 96 / 1920)
 
 
 def test_transforms_give_the_camera_pose_in_the_lidar_frame(sequence):
-    tf = yaml.safe_load((sequence / "transforms.yaml").read_text())["os1_cloud_node-pylon_camera_node"]
+    tf = yaml.safe_load((sequence / "transforms.yaml").read_text())[
+        "os1_cloud_node-pylon_camera_node"
+    ]
     q = [tf["q"][k] for k in "wxyz"]
-    np.testing.assert_allclose(rotation_from_quaternion(q), mount.t_lidar_camera()[:3, :3], atol=1e-9)
-    np.testing.assert_allclose([tf["t"][k] for k in "xyz"], mount.t_lidar_camera()[:3, 3], atol=1e-12)
+    np.testing.assert_allclose(
+        rotation_from_quaternion(q), mount.t_lidar_camera()[:3, :3], atol=1e-9
+    )
+    np.testing.assert_allclose(
+        [tf["t"][k] for k in "xyz"], mount.t_lidar_camera()[:3, 3], atol=1e-12
+    )
 
 
 def test_poses_points_labels_and_truth_are_consistent(sequence):
@@ -96,7 +121,9 @@ def test_poses_points_labels_and_truth_are_consistent(sequence):
     odo = np.loadtxt(sequence / "odometry.txt")
     assert odo.shape == (3, 1 + 6 + 36)
     vel = np.fromfile(sequence / W.VEL_DIR / "000000.bin", dtype=np.float32).reshape(-1, 4)
-    assert len(vel) == len(np.fromfile(sequence / W.VEL_LABEL_DIR / "000000.label", dtype=np.uint32))
+    assert len(vel) == len(
+        np.fromfile(sequence / W.VEL_LABEL_DIR / "000000.label", dtype=np.uint32)
+    )
 
 
 def test_same_seed_gives_identical_files_with_one_or_two_workers(sequence, tmp_path):
@@ -123,11 +150,27 @@ def test_frame_stem_like_rellis():
 def test_cli_writes_a_sequence_and_refuses_bad_input(tmp_path):
     runner = CliRunner()
     out = tmp_path / "cli"
-    args = ["sim", "--out", str(out), "--seed", "2", "--frames", "2", "--size", "40", "--width", "64", "--height", "40"]
+    args = [
+        "sim",
+        "--out",
+        str(out),
+        "--seed",
+        "2",
+        "--frames",
+        "2",
+        "--size",
+        "40",
+        "--width",
+        "64",
+        "--height",
+        "40",
+    ]
     result = runner.invoke(app, args)
     assert result.exit_code == 0, result.output
     assert len(list((out / W.CAMERA_DIR).iterdir())) == 2
     bad = runner.invoke(app, ["sim", "--out", str(out), "--frames", "0"])
     assert bad.exit_code != 0
-    too_long = runner.invoke(app, ["sim", "--out", str(tmp_path / "x"), "--frames", "5000", "--size", "40"])
+    too_long = runner.invoke(
+        app, ["sim", "--out", str(tmp_path / "x"), "--frames", "5000", "--size", "40"]
+    )
     assert too_long.exit_code == 2 and "path" in too_long.output

@@ -15,7 +15,7 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-_LAZY: dict[str, tuple[str, str]] = {
+_LAZY: dict[str, tuple[str, str | None]] = {
     "Appearance": ("hybridtrav.sim.appearance", "Appearance"),
     "PinholeCamera": ("hybridtrav.sim.camera_render", "PinholeCamera"),
     "Rendering": ("hybridtrav.sim.camera_render", "Rendering"),
@@ -42,7 +42,32 @@ _LAZY: dict[str, tuple[str, str]] = {
     "mount": ("hybridtrav.sim.mount", None),
 }
 
-__all__ = sorted(_LAZY)
+__all__ = [
+    "Appearance",
+    "LidarModel",
+    "LidarScan",
+    "OdometryNoise",
+    "PinholeCamera",
+    "Primitives",
+    "RayHits",
+    "Rendering",
+    "RobotLimits",
+    "SimConfig",
+    "Terrain",
+    "TraversabilityTruth",
+    "World",
+    "drive_poses",
+    "flat_terrain",
+    "generate_world",
+    "lidar_scan",
+    "mount",
+    "os1_64",
+    "render",
+    "simulate_odometry",
+    "simulate_sequence",
+    "traversability_truth",
+    "vlp_32c",
+]
 
 
 def __getattr__(name: str) -> Any:

@@ -41,7 +41,9 @@ def _periodic_noise(rng: np.random.Generator, size: int, exponent: float) -> np.
     f = np.fft.fftfreq(size)
     k = np.hypot(*np.meshgrid(f, f))
     k[0, 0] = 1.0
-    spectrum = (rng.standard_normal((size, size)) + 1j * rng.standard_normal((size, size))) / k**exponent
+    spectrum = (
+        rng.standard_normal((size, size)) + 1j * rng.standard_normal((size, size))
+    ) / k**exponent
     spectrum[0, 0] = 0
     tile = np.real(np.fft.ifft2(spectrum))
     return (tile / np.abs(tile).max()).astype(np.float32)
@@ -75,7 +77,9 @@ class Appearance:
                 m = (class_id == cid) & (bark == is_bark)
                 if not m.any():
                     continue
-                base, alt, amp, fine_m, coarse_m = _BARK if is_bark and cid == 4 else CLASS_LOOK.get(int(cid), _DEFAULT)
+                base, alt, amp, fine_m, coarse_m = (
+                    _BARK if is_bark and cid == 4 else CLASS_LOOK.get(int(cid), _DEFAULT)
+                )
                 mix = 0.5 + 0.5 * self._sample(self.coarse, su[m] / coarse_m, sv[m] / coarse_m)
                 grain = self._sample(self.fine, su[m] / fine_m, sv[m] / fine_m)
                 colour = np.asarray(base) * (1 - mix[:, None]) + np.asarray(alt) * mix[:, None]
@@ -92,6 +96,8 @@ class Appearance:
         g = np.clip(up / 0.6, 0.0, 1.0) ** 0.7
         rgb = HORIZON * (1 - g[:, None]) + ZENITH * g[:, None]
         scale = 1.0 / (up + 0.08)
-        c = self._sample(self.clouds, directions[:, 0] * scale * 40.0, directions[:, 1] * scale * 40.0)
+        c = self._sample(
+            self.clouds, directions[:, 0] * scale * 40.0, directions[:, 1] * scale * 40.0
+        )
         cover = np.clip((c - 0.1) * 2.5, 0.0, 1.0)[:, None] * 0.8
         return rgb * (1 - cover) + np.array([236.0, 238.0, 242.0]) * cover

@@ -37,17 +37,22 @@ class PinholeCamera:
             raise ValueError(f"camera needs positive size and focal lengths, got {self}")
 
     @staticmethod
-    def rellis(width: int = 1920, height: int = 1200) -> "PinholeCamera":
+    def rellis(width: int = 1920, height: int = 1200) -> PinholeCamera:
         """RELLIS-3D's Basler intrinsics, scaled to ``width`` x ``height``."""
         return PinholeCamera(*RELLIS_INTRINSICS).scaled(width, height)
 
-    def scaled(self, width: int, height: int) -> "PinholeCamera":
+    def scaled(self, width: int, height: int) -> PinholeCamera:
         """The same camera at another image size (pixel-centre convention: c' = (c + 0.5) s - 0.5)."""
         if width < 1 or height < 1:
             raise ValueError(f"image size must be positive, got {width}x{height}")
         sx, sy = width / self.width, height / self.height
         return PinholeCamera(
-            self.fx * sx, self.fy * sy, (self.cx + 0.5) * sx - 0.5, (self.cy + 0.5) * sy - 0.5, width, height
+            self.fx * sx,
+            self.fy * sy,
+            (self.cx + 0.5) * sx - 0.5,
+            (self.cy + 0.5) * sy - 0.5,
+            width,
+            height,
         )
 
     def matrix(self) -> np.ndarray:
@@ -59,7 +64,9 @@ class PinholeCamera:
         p = np.asarray(points_camera, dtype=np.float64).reshape(-1, 3)
         z = p[:, 2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            uv = np.stack([self.fx * p[:, 0] / z + self.cx, self.fy * p[:, 1] / z + self.cy], axis=1)
+            uv = np.stack(
+                [self.fx * p[:, 0] / z + self.cx, self.fy * p[:, 1] / z + self.cy], axis=1
+            )
         return uv, z
 
     def pixel_rays(self) -> np.ndarray:
@@ -69,8 +76,12 @@ class PinholeCamera:
 
 @lru_cache(maxsize=4)
 def _pixel_rays(camera: PinholeCamera) -> np.ndarray:
-    u, v = np.meshgrid(np.arange(camera.width, dtype=np.float64), np.arange(camera.height, dtype=np.float64))
-    d = np.stack([(u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, np.ones_like(u)], axis=-1).reshape(-1, 3)
+    u, v = np.meshgrid(
+        np.arange(camera.width, dtype=np.float64), np.arange(camera.height, dtype=np.float64)
+    )
+    d = np.stack(
+        [(u - camera.cx) / camera.fx, (v - camera.cy) / camera.fy, np.ones_like(u)], axis=-1
+    ).reshape(-1, 3)
     d /= np.linalg.norm(d, axis=1, keepdims=True)
     d.flags.writeable = False
     return d
@@ -106,8 +117,12 @@ def render(
     h = hits.hit
     kinds = np.full(n, -1)
     if len(world.primitives):
-        kinds = np.where(hits.primitive >= 0, world.primitives.kind[np.maximum(hits.primitive, 0)], -1)
-    rgb[h] = appearance.surface(hits.class_id[h], hits.points[h], hits.normal[h], hits.t[h], kinds[h])
+        kinds = np.where(
+            hits.primitive >= 0, world.primitives.kind[np.maximum(hits.primitive, 0)], -1
+        )
+    rgb[h] = appearance.surface(
+        hits.class_id[h], hits.points[h], hits.normal[h], hits.t[h], kinds[h]
+    )
     # Still water mirrors the sky: blend in the sky seen along the reflected ray.
     for name, mirror in (("water", 0.55), ("puddle", 0.4)):
         m = h & (hits.class_id == raw(name))

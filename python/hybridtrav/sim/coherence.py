@@ -22,11 +22,19 @@ def _blocks(grid: np.ndarray, block: tuple[int, int]):
     pa, pb = (-a) % ba, (-b) % bb
     padded = np.pad(grid, ((0, pa), (0, pb), (0, 0)), mode="edge")
     na, nb = padded.shape[0] // ba, padded.shape[1] // bb
-    members = padded.reshape(na, ba, nb, bb, 3).transpose(0, 2, 1, 3, 4).reshape(na * nb, ba * bb, 3)
+    members = (
+        padded.reshape(na, ba, nb, bb, 3).transpose(0, 2, 1, 3, 4).reshape(na * nb, ba * bb, 3)
+    )
     return members, (na, nb), (pa, pb)
 
 
-def cone_march(tracer: HeightfieldTracer, origin: np.ndarray, axis: np.ndarray, spread: np.ndarray, t_max: float):
+def cone_march(
+    tracer: HeightfieldTracer,
+    origin: np.ndarray,
+    axis: np.ndarray,
+    spread: np.ndarray,
+    t_max: float,
+):
     """Largest t (K,) up to which cones (unit ``axis`` (K, 3), radius ``spread * t``) clear the ground."""
     x0, y0, x1, y1 = tracer.terrain.bounds
     k = len(axis)
@@ -36,8 +44,12 @@ def cone_march(tracer: HeightfieldTracer, origin: np.ndarray, axis: np.ndarray, 
     dx, dy, dz = axis[:, 0], axis[:, 1], axis[:, 2]
     hxy = np.hypot(dx, dy)
     with np.errstate(divide="ignore"):
-        tx_exit = np.where(dx > 0, (x1 - origin[0]) / dx, np.where(dx < 0, (x0 - origin[0]) / dx, np.inf))
-        ty_exit = np.where(dy > 0, (y1 - origin[1]) / dy, np.where(dy < 0, (y0 - origin[1]) / dy, np.inf))
+        tx_exit = np.where(
+            dx > 0, (x1 - origin[0]) / dx, np.where(dx < 0, (x0 - origin[0]) / dx, np.inf)
+        )
+        ty_exit = np.where(
+            dy > 0, (y1 - origin[1]) / dy, np.where(dy < 0, (y0 - origin[1]) / dy, np.inf)
+        )
     tend = np.minimum(np.minimum(tx_exit, ty_exit), t_max)
     idx = np.arange(k)
     t = np.zeros(k)
@@ -51,7 +63,9 @@ def cone_march(tracer: HeightfieldTracer, origin: np.ndarray, axis: np.ndarray, 
             tile = tracer._tiles[level]
             w = tracer._widths[level]
             ix = np.clip(((px - x0) / tile).astype(np.int64), 0, w - 1)
-            iy = np.clip(((py - y0) / tile).astype(np.int64), 0, tracer._heights_of_level[level] - 1)
+            iy = np.clip(
+                ((py - y0) / tile).astype(np.int64), 0, tracer._heights_of_level[level] - 1
+            )
             clear = pz - rho - tracer._mip[tracer._offsets[level] + iy * w + ix]
             above = clear > _ABOVE_EPS
             too_fine = tile <= 2.0 * rho
@@ -62,7 +76,9 @@ def cone_march(tracer: HeightfieldTracer, origin: np.ndarray, axis: np.ndarray, 
             step = np.where(move, np.minimum(dt_side, dt_down), 0.0)
             finer_ok = (level > 0) & (tracer._tiles[np.maximum(level - 1, 0)] > 2.0 * rho)
             done = (~above & ~finer_ok) | (too_fine & (level == top_level)) | (t + step > tend)
-            level = np.where(too_fine | (move & side_limited), np.minimum(level + 1, top_level), level)
+            level = np.where(
+                too_fine | (move & side_limited), np.minimum(level + 1, top_level), level
+            )
             level = np.where(~too_fine & ~(move & side_limited), np.maximum(level - 1, 0), level)
             t = np.where(done, t, t + step)
             safe[idx[done]] = t[done]
@@ -74,14 +90,18 @@ def cone_march(tracer: HeightfieldTracer, origin: np.ndarray, axis: np.ndarray, 
 
 
 def grid_safe_starts(
-    tracer: HeightfieldTracer, origin: np.ndarray, directions: np.ndarray, grid: tuple[int, int],
-    block: tuple[int, int], t_max: float,
-) -> np.ndarray:  # fmt: skip
+    tracer: HeightfieldTracer,
+    origin: np.ndarray,
+    directions: np.ndarray,
+    grid: tuple[int, int],
+    block: tuple[int, int],
+    t_max: float,
+) -> np.ndarray:
     """Per-ray safe start t (N,) for unit ``directions`` (N, 3) laid out row-major as ``grid``."""
     a, b = grid
     if a * b != len(directions):
         raise ValueError(f"grid {grid} does not match {len(directions)} directions")
-    members, (na, nb), (pa, pb) = _blocks(directions.reshape(a, b, 3), block)
+    members, (na, nb), (_pa, _pb) = _blocks(directions.reshape(a, b, 3), block)
     axis = members.sum(1)
     axis /= np.linalg.norm(axis, axis=1, keepdims=True)
     cos = np.clip((members * axis[:, None, :]).sum(2).min(1), -1.0, 1.0)

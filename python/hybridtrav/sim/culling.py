@@ -23,10 +23,12 @@ def _expand_ranges(starts: np.ndarray, ends: np.ndarray) -> tuple[np.ndarray, np
     return np.arange(total) - np.repeat(offsets, lengths) + np.repeat(starts, lengths), owner
 
 
-def candidate_pairs(origin: np.ndarray, directions: np.ndarray, centers: np.ndarray, radii: np.ndarray):
+def candidate_pairs(
+    origin: np.ndarray, directions: np.ndarray, centers: np.ndarray, radii: np.ndarray
+):
     """Return (ray_index, primitive_index) arrays of candidate pairs (single ``origin`` (3,))."""
-    n_az = int(round(360.0 / BIN_DEG))
-    n_el = int(round(180.0 / BIN_DEG))
+    n_az = round(360.0 / BIN_DEG)
+    n_el = round(180.0 / BIN_DEG)
     step = np.radians(BIN_DEG)
     az = np.arctan2(directions[:, 1], directions[:, 0])
     el = np.arcsin(np.clip(directions[:, 2], -1.0, 1.0))
@@ -53,7 +55,9 @@ def candidate_pairs(origin: np.ndarray, directions: np.ndarray, centers: np.ndar
     # One (primitive, elevation row) entry per row the cap covers.
     rows_per = r1 - r0 + 1
     prim = np.repeat(np.arange(len(centers)), rows_per)
-    row = np.repeat(r0, rows_per) + (np.arange(rows_per.sum()) - np.repeat(np.cumsum(rows_per) - rows_per, rows_per))
+    row = np.repeat(r0, rows_per) + (
+        np.arange(rows_per.sum()) - np.repeat(np.cumsum(rows_per) - rows_per, rows_per)
+    )
     full = half_az[prim] >= np.pi
     a0 = ((c_az[prim] - half_az[prim] + np.pi) / step).astype(np.int64)
     a1 = ((c_az[prim] + half_az[prim] + np.pi) / step).astype(np.int64)
@@ -65,7 +69,10 @@ def candidate_pairs(origin: np.ndarray, directions: np.ndarray, centers: np.ndar
     seg_prim = [prim]
     seg_row = [row]
     wrap_lo, wrap_hi = a0 < 0, a1 >= n_az
-    for m, lo, hi in ((wrap_lo, a0 + n_az, np.full_like(a0, n_az - 1)), (wrap_hi, np.zeros_like(a1), a1 - n_az)):
+    for m, lo, hi in (
+        (wrap_lo, a0 + n_az, np.full_like(a0, n_az - 1)),
+        (wrap_hi, np.zeros_like(a1), a1 - n_az),
+    ):
         seg_lo.append(lo[m])
         seg_hi.append(np.minimum(hi[m], n_az - 1))
         seg_prim.append(prim[m])

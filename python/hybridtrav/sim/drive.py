@@ -79,7 +79,9 @@ def _wrap(a):
     return (a + np.pi) % (2 * np.pi) - np.pi
 
 
-def simulate_odometry(true_poses: np.ndarray, rng: np.random.Generator, noise: OdometryNoise = OdometryNoise()):
+def simulate_odometry(
+    true_poses: np.ndarray, rng: np.random.Generator, noise: OdometryNoise = OdometryNoise()
+):
     """Return (odometry T_world_body (K, 4, 4), covariance (K, 6, 6)) for true poses (K, 4, 4)."""
     k = len(true_poses)
     est = _state(true_poses[0])
@@ -89,12 +91,27 @@ def simulate_odometry(true_poses: np.ndarray, rng: np.random.Generator, noise: O
         a, b = _state(true_poses[i - 1]), _state(true_poses[i])
         ca, sa = np.cos(a[5]), np.sin(a[5])
         dxw, dyw = b[0] - a[0], b[1] - a[1]
-        inc = np.array([ca * dxw + sa * dyw, -sa * dxw + ca * dyw, b[2] - a[2], _wrap(b[3] - a[3]),
-                        _wrap(b[4] - a[4]), _wrap(b[5] - a[5])])  # fmt: skip
+        inc = np.array(
+            [
+                ca * dxw + sa * dyw,
+                -sa * dxw + ca * dyw,
+                b[2] - a[2],
+                _wrap(b[3] - a[3]),
+                _wrap(b[4] - a[4]),
+                _wrap(b[5] - a[5]),
+            ]
+        )
         d = float(np.hypot(inc[0], inc[1]))
-        sig = noise.floor + np.array([noise.forward_per_m * d, noise.lateral_per_m * d, noise.z_per_m * d,
-                                      noise.tilt_per_m * d, noise.tilt_per_m * d,
-                                      noise.yaw_per_m * d + noise.yaw_per_rad * abs(inc[5])])  # fmt: skip
+        sig = noise.floor + np.array(
+            [
+                noise.forward_per_m * d,
+                noise.lateral_per_m * d,
+                noise.z_per_m * d,
+                noise.tilt_per_m * d,
+                noise.tilt_per_m * d,
+                noise.yaw_per_m * d + noise.yaw_per_rad * abs(inc[5]),
+            ]
+        )
         meas = inc + rng.standard_normal(6) * sig
         c, s = np.cos(est[5]), np.sin(est[5])
         f = np.eye(6)

@@ -81,16 +81,17 @@ def traversability_truth(world: World, limits: RobotLimits = RobotLimits()) -> T
     t = world.terrain
     h = t.heights.astype(np.float64)
     res = t.resolution
-    k = max(1, int(round(limits.slope_window_m / 2 / res)))
+    k = max(1, round(limits.slope_window_m / 2 / res))
     padded = np.pad(h, k, mode="edge")
     gx = (padded[k:-k, 2 * k :] - padded[k:-k, : -2 * k]) / (2 * k * res)
     gy = (padded[2 * k :, k:-k] - padded[: -2 * k, k:-k]) / (2 * k * res)
     slope = np.degrees(np.arctan(np.hypot(gx, gy))).astype(np.float32)
-    w = max(1, int(round(limits.step_window_m / res))) | 1  # odd window width in nodes
+    w = max(1, round(limits.step_window_m / res)) | 1  # odd window width in nodes
     kernel = np.ones((w, w), np.uint8)
     hf = t.heights
     step = (
-        cv2.dilate(hf, kernel, borderType=cv2.BORDER_REPLICATE) - cv2.erode(hf, kernel, borderType=cv2.BORDER_REPLICATE)
+        cv2.dilate(hf, kernel, borderType=cv2.BORDER_REPLICATE)
+        - cv2.erode(hf, kernel, borderType=cv2.BORDER_REPLICATE)
     ).astype(np.float32)
     classes = world.class_raster()
     sem = semantic_cost_raster(classes)

@@ -19,10 +19,39 @@ from hybridtrav.sim.world import World
 
 # Published VLP-32C vertical angles (degrees), sorted from the highest to the lowest beam.
 VLP32C_ELEVATIONS_DEG = (
-    15.0, 10.333, 7.0, 4.667, 3.333, 2.333, 1.667, 1.333, 1.0, 0.667, 0.333, 0.0, -0.333, -0.667,
-    -1.0, -1.333, -1.667, -2.0, -2.333, -2.667, -3.0, -3.333, -3.667, -4.0, -4.667, -5.333, -6.148,
-    -7.254, -8.843, -11.31, -15.639, -25.0,
-)  # fmt: skip
+    15.0,
+    10.333,
+    7.0,
+    4.667,
+    3.333,
+    2.333,
+    1.667,
+    1.333,
+    1.0,
+    0.667,
+    0.333,
+    0.0,
+    -0.333,
+    -0.667,
+    -1.0,
+    -1.333,
+    -1.667,
+    -2.0,
+    -2.333,
+    -2.667,
+    -3.0,
+    -3.333,
+    -3.667,
+    -4.0,
+    -4.667,
+    -5.333,
+    -6.148,
+    -7.254,
+    -8.843,
+    -11.31,
+    -15.639,
+    -25.0,
+)
 
 
 @dataclass(frozen=True)
@@ -42,7 +71,9 @@ class LidarModel:
         if len(self.elevations_deg) < 1 or self.columns < 1:
             raise ValueError(f"{self.name}: need at least one beam and one column")
         if not 0 < self.min_range < self.max_range:
-            raise ValueError(f"{self.name}: need 0 < min_range < max_range, got {self.min_range}, {self.max_range}")
+            raise ValueError(
+                f"{self.name}: need 0 < min_range < max_range, got {self.min_range}, {self.max_range}"
+            )
         if self.range_noise < 0 or not 0 <= self.dropout < 1:
             raise ValueError(f"{self.name}: range_noise must be >= 0 and dropout in [0, 1)")
 
@@ -51,7 +82,7 @@ class LidarModel:
         """Number of beams (rows)."""
         return len(self.elevations_deg)
 
-    def with_noise(self, range_noise: float, dropout: float = 0.0) -> "LidarModel":
+    def with_noise(self, range_noise: float, dropout: float = 0.0) -> LidarModel:
         """A copy with other noise settings."""
         return replace(self, range_noise=range_noise, dropout=dropout)
 
@@ -102,7 +133,9 @@ for _raw, _value in _REFLECTIVITY.items():
     _REFLECTIVITY_LUT[_raw] = _value
 
 
-def scan(world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.random.Generator) -> LidarScan:
+def scan(
+    world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.random.Generator
+) -> LidarScan:
     """Cast one full scan of ``model`` from the pose ``t_world_lidar`` (4x4) and return a :class:`LidarScan`.
 
     Range noise is Gaussian with sigma ``model.range_noise`` along each ray; each beam drops out with
@@ -113,7 +146,9 @@ def scan(world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.ran
         raise ValueError(f"t_world_lidar must be a 4x4 matrix, got shape {t_world_lidar.shape}")
     d_sensor = model.directions()
     d_world = d_sensor @ t_world_lidar[:3, :3].T
-    hits = world.raycast(t_world_lidar[:3, 3], d_world, model.max_range, grid=(model.columns, model.beams))
+    hits = world.raycast(
+        t_world_lidar[:3, 3], d_world, model.max_range, grid=(model.columns, model.beams)
+    )
     n = len(d_sensor)
     noise = rng.standard_normal(n) * model.range_noise if model.range_noise > 0 else np.zeros(n)
     drop = rng.uniform(size=n) < model.dropout if model.dropout > 0 else np.zeros(n, dtype=bool)
@@ -122,6 +157,10 @@ def scan(world: World, model: LidarModel, t_world_lidar: np.ndarray, rng: np.ran
     r = np.where(valid, r, 0.0)
     xyz = (d_sensor * r[:, None]).astype(np.float32)
     cos_inc = np.abs((hits.normal * d_world).sum(1))
-    intensity = np.where(valid, _REFLECTIVITY_LUT[hits.class_id] * (0.3 + 0.7 * cos_inc) / (1.0 + 0.01 * r) * 0.01, 0.0)
+    intensity = np.where(
+        valid,
+        _REFLECTIVITY_LUT[hits.class_id] * (0.3 + 0.7 * cos_inc) / (1.0 + 0.01 * r) * 0.01,
+        0.0,
+    )
     label = np.where(valid, hits.class_id, 0).astype(np.uint16)
     return LidarScan(xyz, intensity.astype(np.float32), label, valid, r.astype(np.float32))

@@ -10,7 +10,9 @@ import cv2
 import numpy as np
 
 
-def smooth_field(rng: np.random.Generator, shape: tuple[int, int], spacing_cells: float) -> np.ndarray:
+def smooth_field(
+    rng: np.random.Generator, shape: tuple[int, int], spacing_cells: float
+) -> np.ndarray:
     """Return an (H, W) float32 field, roughly unit variance, with features about ``spacing_cells`` wide."""
     if spacing_cells <= 0:
         raise ValueError(f"spacing_cells must be > 0, got {spacing_cells}")
@@ -19,7 +21,9 @@ def smooth_field(rng: np.random.Generator, shape: tuple[int, int], spacing_cells
     cw = max(2, int(np.ceil(w / spacing_cells)) + 3)
     coarse = rng.standard_normal((ch, cw)).astype(np.float32)
     # Upsample a lattice that is a little larger than needed and crop, so the border is not special.
-    big = cv2.resize(coarse, (int(cw * spacing_cells), int(ch * spacing_cells)), interpolation=cv2.INTER_CUBIC)
+    big = cv2.resize(
+        coarse, (int(cw * spacing_cells), int(ch * spacing_cells)), interpolation=cv2.INTER_CUBIC
+    )
     oy = int(spacing_cells)
     ox = int(spacing_cells)
     field = big[oy : oy + h, ox : ox + w]
@@ -30,7 +34,11 @@ def smooth_field(rng: np.random.Generator, shape: tuple[int, int], spacing_cells
 
 
 def fractal_field(
-    rng: np.random.Generator, shape: tuple[int, int], base_spacing_cells: float, octaves: int, gain: float = 0.5
+    rng: np.random.Generator,
+    shape: tuple[int, int],
+    base_spacing_cells: float,
+    octaves: int,
+    gain: float = 0.5,
 ) -> np.ndarray:
     """Sum ``octaves`` smooth fields, each half the spacing and ``gain`` times the amplitude of the last."""
     total = np.zeros(shape, dtype=np.float32)

@@ -27,12 +27,18 @@ class Primitives:
     yaw: np.ndarray
 
     @staticmethod
-    def empty() -> "Primitives":
+    def empty() -> Primitives:
         """A table with no primitives."""
-        return Primitives(np.zeros(0, np.int8), np.zeros(0, np.uint8), np.zeros((0, 3)), np.zeros((0, 3)), np.zeros(0))
+        return Primitives(
+            np.zeros(0, np.int8),
+            np.zeros(0, np.uint8),
+            np.zeros((0, 3)),
+            np.zeros((0, 3)),
+            np.zeros(0),
+        )
 
     @staticmethod
-    def from_rows(rows: list[tuple]) -> "Primitives":
+    def from_rows(rows: list[tuple]) -> Primitives:
         """Build from rows ``(kind, class_id, (cx, cy, cz), (a, b, c), yaw)``; half sizes must be > 0."""
         if not rows:
             return Primitives.empty()
@@ -59,9 +65,11 @@ class Primitives:
         """Radius (M,) of a sphere about each centre that contains the primitive."""
         return np.linalg.norm(self.half, axis=1)
 
-    def subset(self, mask: np.ndarray) -> "Primitives":
+    def subset(self, mask: np.ndarray) -> Primitives:
         """The rows selected by a boolean or index array."""
-        return Primitives(self.kind[mask], self.class_id[mask], self.center[mask], self.half[mask], self.yaw[mask])
+        return Primitives(
+            self.kind[mask], self.class_id[mask], self.center[mask], self.half[mask], self.yaw[mask]
+        )
 
     def z_range(self) -> tuple[np.ndarray, np.ndarray]:
         """Lowest and highest z (M,) of each primitive."""

@@ -24,7 +24,9 @@ class PathCurve:
     x_start: float
 
     @staticmethod
-    def random(rng: np.random.Generator, x_min: float, x_max: float, x_start: float, y0: float = 0.0) -> "PathCurve":
+    def random(
+        rng: np.random.Generator, x_min: float, x_max: float, x_start: float, y0: float = 0.0
+    ) -> PathCurve:
         """A gently curving path with random amplitudes, wavelengths and phases."""
         return PathCurve(
             amplitudes=(float(rng.uniform(3.0, 7.0)), float(rng.uniform(1.0, 2.0))),

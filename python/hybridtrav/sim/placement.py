@@ -59,7 +59,9 @@ def vehicle(rows, terrain, x, y, yaw) -> None:
     z = _ground_min(terrain, x, y, 2.2) - 0.05
     rows.append((BOX, raw("vehicle"), (x, y, z + 0.2 + 0.4), (2.2, 0.9, 0.4), yaw))
     c, s = np.cos(yaw), np.sin(yaw)
-    rows.append((BOX, raw("vehicle"), (x - 0.3 * c, y - 0.3 * s, z + 1.0 + 0.3), (1.2, 0.8, 0.3), yaw))
+    rows.append(
+        (BOX, raw("vehicle"), (x - 0.3 * c, y - 0.3 * s, z + 1.0 + 0.3), (1.2, 0.8, 0.3), yaw)
+    )
 
 
 def fence(rows, terrain, points: np.ndarray) -> None:
@@ -73,10 +75,20 @@ def fence(rows, terrain, points: np.ndarray) -> None:
         length = float(np.hypot(xb - xa, yb - ya))
         yaw = float(np.arctan2(yb - ya, xb - xa))
         for z in (0.5, 1.0):
-            rows.append((BOX, raw("fence"), ((xa + xb) / 2, (ya + yb) / 2, g + z), (length / 2, 0.02, 0.05), yaw))
+            rows.append(
+                (
+                    BOX,
+                    raw("fence"),
+                    ((xa + xb) / 2, (ya + yb) / 2, g + z),
+                    (length / 2, 0.02, 0.05),
+                    yaw,
+                )
+            )
 
 
-def place_objects(terrain: Terrain, path: PathCurve, rng: np.random.Generator, feats: list) -> list[tuple]:
+def place_objects(
+    terrain: Terrain, path: PathCurve, rng: np.random.Generator, feats: list
+) -> list[tuple]:
     """Return primitive rows for the showcase objects and the scattered vegetation."""
     rows: list[tuple] = []
     at, head = path.point, path.heading

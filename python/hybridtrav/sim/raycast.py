@@ -46,12 +46,16 @@ class HeightfieldTracer:
             ly, lx = level.shape
             padded = np.full((ly + ly % 2, lx + lx % 2), -np.inf, dtype=np.float32)
             padded[:ly, :lx] = level
-            level = padded.reshape(padded.shape[0] // 2, 2, padded.shape[1] // 2, 2).max(axis=(1, 3))
+            level = padded.reshape(padded.shape[0] // 2, 2, padded.shape[1] // 2, 2).max(
+                axis=(1, 3)
+            )
             size *= 2
         self._mip = np.concatenate(flats)
         self._offsets = np.array(offsets, dtype=np.int64)
         self._widths = np.array(widths, dtype=np.int64)
-        self._heights_of_level = np.array([len(f) // w for f, w in zip(flats, widths)], dtype=np.int64)
+        self._heights_of_level = np.array(
+            [len(f) // w for f, w in zip(flats, widths)], dtype=np.int64
+        )
         self._tiles = np.array(tiles)
         self.levels = len(tiles)
         self._zmin = float(h.min())
@@ -67,7 +71,9 @@ class HeightfieldTracer:
         fu, fv = u - iu, v - iv
         k = iv * nx + iu
         h = self._h
-        return (h[k] * (1 - fu) + h[k + 1] * fu) * (1 - fv) + (h[k + nx] * (1 - fu) + h[k + nx + 1] * fu) * fv
+        return (h[k] * (1 - fu) + h[k + 1] * fu) * (1 - fv) + (
+            h[k + nx] * (1 - fu) + h[k + nx + 1] * fu
+        ) * fv
 
     def _cell_segment(self, px, py, pz, dx, dy, dz, cap):
         """Exact first crossing of rays with the bilinear patch of the cell they are in.
@@ -170,7 +176,9 @@ class HeightfieldTracer:
         under = oz + t * dz <= self._surface(ox + t * dx, oy + t * dy)
         result[idx[under]] = t[under]
         keep = ~under
-        idx, ox, oy, oz, dx, dy, dz, t, tend = (a[keep] for a in (idx, ox, oy, oz, dx, dy, dz, t, tend))
+        idx, ox, oy, oz, dx, dy, dz, t, tend = (
+            a[keep] for a in (idx, ox, oy, oz, dx, dy, dz, t, tend)
+        )
         f32 = np.float32
         # State rows: ox oy oz dx dy dz tend inv_h inv_down (one array, so compaction is one take).
         st = np.empty((9, len(idx)), dtype=f32)
@@ -180,7 +188,6 @@ class HeightfieldTracer:
             st[8] = np.where(dz < 0, -1.0 / np.minimum(dz, -1e-30), np.inf)
         t = t.astype(f32)
         level = self._start_level(ox + t * dx, oy + t * dy, oz + t * dz)
-        res = f32(self.terrain.resolution)
         x0, y0 = f32(self.terrain.origin[0]), f32(self.terrain.origin[1])
         tiles = self._tiles.astype(f32)
         inv_tiles = (1.0 / self._tiles).astype(f32)
@@ -195,7 +202,10 @@ class HeightfieldTracer:
             px, py, pz = ox + t * dx, oy + t * dy, oz + t * dz
             w = self._widths[level]
             tx = np.minimum(np.maximum(((px - x0) * inv_tiles[level]).astype(np.int64), 0), w - 1)
-            ty = np.minimum(np.maximum(((py - y0) * inv_tiles[level]).astype(np.int64), 0), self._heights_of_level[level] - 1)
+            ty = np.minimum(
+                np.maximum(((py - y0) * inv_tiles[level]).astype(np.int64), 0),
+                self._heights_of_level[level] - 1,
+            )
             clear = pz - self._mip[self._offsets[level] + ty * w + tx]
             above = clear > _ABOVE_EPS
             dt_side = tiles[level] * inv_h
@@ -205,7 +215,9 @@ class HeightfieldTracer:
             fine = ~above & (level == 0)
             t_new = t + step
             # Climb after a free sideways step, descend after landing on a tile's top or touching it.
-            level = np.where(above & side_limited, np.minimum(level + 1, top_level), np.maximum(level - 1, 0))
+            level = np.where(
+                above & side_limited, np.minimum(level + 1, top_level), np.maximum(level - 1, 0)
+            )
             alive = t_new <= tend
             f_idx = np.nonzero(fine)[0]
             if len(f_idx):
@@ -213,11 +225,19 @@ class HeightfieldTracer:
                 tf = t[f_idx].astype(np.float64)
                 fo = st[:6, f_idx].astype(np.float64)
                 tau, tau_exit = self._cell_segment(
-                    fo[0] + tf * fo[3], fo[1] + tf * fo[4], fo[2] + tf * fo[5], fo[3], fo[4], fo[5], fine_cap
+                    fo[0] + tf * fo[3],
+                    fo[1] + tf * fo[4],
+                    fo[2] + tf * fo[5],
+                    fo[3],
+                    fo[4],
+                    fo[5],
+                    fine_cap,
                 )
                 t_hit = tf + tau
                 crossed = np.isfinite(tau) & (t_hit <= tend[f_idx])
-                t_new[f_idx] = (tf + tau_exit + 1e-6 + 5e-7 * tf).astype(f32)  # > 2 float32 ulps: progress
+                t_new[f_idx] = (tf + tau_exit + 1e-6 + 5e-7 * tf).astype(
+                    f32
+                )  # > 2 float32 ulps: progress
                 alive[f_idx] = t_new[f_idx] <= tend[f_idx]
                 if crossed.any():
                     hit = f_idx[crossed]
@@ -229,6 +249,8 @@ class HeightfieldTracer:
                 st, t, level, idx = st[:, keep], t[keep], level[keep], idx[keep]
         else:
             errstate.__exit__(None, None, None)
-            raise RuntimeError(f"ray caster: {len(idx)} rays not finished after {_MAX_ITERATIONS} steps")
+            raise RuntimeError(
+                f"ray caster: {len(idx)} rays not finished after {_MAX_ITERATIONS} steps"
+            )
         errstate.__exit__(None, None, None)
         return result

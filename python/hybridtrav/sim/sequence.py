@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import multiprocessing as mp
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -16,8 +16,8 @@ from hybridtrav.sim.appearance import Appearance
 from hybridtrav.sim.camera_render import PinholeCamera, render
 from hybridtrav.sim.drive import drive_poses, simulate_odometry, stamps
 from hybridtrav.sim.geometry import euler_from_rotation
-from hybridtrav.sim.lidar import os1_64, scan, vlp_32c
 from hybridtrav.sim.ground_truth import RobotLimits, traversability_truth
+from hybridtrav.sim.lidar import os1_64, scan, vlp_32c
 from hybridtrav.sim.world import World
 from hybridtrav.sim.world_gen import generate_world
 
@@ -50,13 +50,18 @@ def _render_frame(k: int) -> int:
     rng = np.random.default_rng([j["seed"], 3, k])
     view = render(j["world"], j["camera"], j["t_cam"][k], j["appearance"], rng)
     os1_scan = scan(j["world"], j["os1"], j["t_lidar"][k], rng)
-    vel_scan = scan(j["world"], j["vel"], j["t_lidar"][k] @ _t_lidar_velodyne(), rng) if j["vel"] else None
+    vel_scan = (
+        scan(j["world"], j["vel"], j["t_lidar"][k] @ _t_lidar_velodyne(), rng) if j["vel"] else None
+    )
     W.write_frame(j["out"], k, float(j["times"][k]), view, os1_scan, vel_scan)
     return k
 
 
 def simulate_sequence(
-    out: Path, config: SimConfig = SimConfig(), world: World | None = None, progress: Callable[[int], None] | None = None
+    out: Path,
+    config: SimConfig = SimConfig(),
+    world: World | None = None,
+    progress: Callable[[int], None] | None = None,
 ) -> dict:
     """Generate ``config.frames`` frames into ``out`` (RELLIS-3D layout); return timing figures (s)."""
     out = Path(out)
@@ -72,15 +77,27 @@ def simulate_sequence(
     appearance = Appearance(np.random.default_rng([config.seed, 2]))
     camera = PinholeCamera.rellis().scaled(config.width, config.height)
     os1 = os1_64(range_noise=config.range_noise, dropout=config.dropout)
-    vel = vlp_32c(range_noise=config.range_noise, dropout=config.dropout) if config.velodyne else None
+    vel = (
+        vlp_32c(range_noise=config.range_noise, dropout=config.dropout) if config.velodyne else None
+    )
     body = drive_poses(world, config.frames, config.speed, config.rate_hz)
     times = stamps(config.frames, config.rate_hz)
     t_lidar, t_cam = body @ mount.t_body_lidar(), body @ mount.t_body_camera()
     odom, cov = simulate_odometry(body, rng)
     t_frames = time.perf_counter()
     _JOB.clear()
-    _JOB.update(seed=config.seed, world=world, camera=camera, appearance=appearance, os1=os1, vel=vel,
-                t_cam=t_cam, t_lidar=t_lidar, times=times, out=out)  # fmt: skip
+    _JOB.update(
+        seed=config.seed,
+        world=world,
+        camera=camera,
+        appearance=appearance,
+        os1=os1,
+        vel=vel,
+        t_cam=t_cam,
+        t_lidar=t_lidar,
+        times=times,
+        out=out,
+    )
     try:
         workers = min(config.workers, config.frames)
         if workers > 1 and "fork" in mp.get_all_start_methods():
@@ -100,12 +117,26 @@ def simulate_sequence(
     eul = np.array([euler_from_rotation(p[:3, :3]) for p in odom])
     meta = {
         "generator": "hybridtrav.sim",
-        "config": {k: v for k, v in asdict(config).items() if k != "workers"},  # output is worker-free
+        "config": {
+            k: v for k, v in asdict(config).items() if k != "workers"
+        },  # output is worker-free
         "frames": config.frames,
-        "lidar": {"name": os1.name, "beams": os1.beams, "columns": os1.columns, "max_range": os1.max_range,
-                  "frame": "x forward, y left, z up"},  # fmt: skip
-        "camera": {"width": camera.width, "height": camera.height, "fx": camera.fx, "fy": camera.fy,
-                   "cx": camera.cx, "cy": camera.cy, "distortion": "none"},  # fmt: skip
+        "lidar": {
+            "name": os1.name,
+            "beams": os1.beams,
+            "columns": os1.columns,
+            "max_range": os1.max_range,
+            "frame": "x forward, y left, z up",
+        },
+        "camera": {
+            "width": camera.width,
+            "height": camera.height,
+            "fx": camera.fx,
+            "fy": camera.fy,
+            "cx": camera.cx,
+            "cy": camera.cy,
+            "distortion": "none",
+        },
         "T_body_lidar": mount.t_body_lidar().tolist(),
         "T_body_camera": mount.t_body_camera().tolist(),
         "T_lidar_camera": mount.t_lidar_camera().tolist(),
@@ -130,13 +161,24 @@ def simulate_sequence(
                 lethal=truth.lethal,
                 origin=np.array(world.terrain.origin),
                 resolution=np.array(world.terrain.resolution),
-                limits=np.array([truth.limits.max_slope_deg, truth.limits.max_step_m,
-                                 truth.limits.slope_window_m, truth.limits.step_window_m]),  # fmt: skip
+                limits=np.array(
+                    [
+                        truth.limits.max_slope_deg,
+                        truth.limits.max_step_m,
+                        truth.limits.slope_window_m,
+                        truth.limits.step_window_m,
+                    ]
+                ),
             ),
         },
     )
     total = time.perf_counter() - t_start
-    return {"world_s": t_world, "frames_s": t_frames, "total_s": total, "per_frame_s": t_frames / config.frames}
+    return {
+        "world_s": t_world,
+        "frames_s": t_frames,
+        "total_s": total,
+        "per_frame_s": t_frames / config.frames,
+    }
 
 
 def _t_lidar_velodyne() -> np.ndarray:

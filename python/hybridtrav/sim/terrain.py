@@ -3,8 +3,12 @@
 The ground is a regular grid of *nodes* ``(x0 + i * res, y0 + j * res)`` for ``i < nx``, ``j < ny``
 (arrays are indexed ``[j, i]``, i.e. row = y, column = x). The **true height** ``h(x, y)`` is the
 bilinear interpolation of the node heights, so it is continuous, exact to evaluate and the same
-surface that the ray caster hits. The **true ground class** at ``(x, y)`` is the class of the nearest
-node. Queries outside the raster clamp to its border (rays, by contrast, end at the border).
+surface that the ray caster hits. The **true ground class** at ``(x, y)`` is decided by a bilinear
+vote of the four surrounding nodes: each class scores the sum of the bilinear weights of its nodes
+and the highest score wins (ties: the lowest of the four node slots, in the order (i, j),
+(i+1, j), (i, j+1), (i+1, j+1)). At a node this is the node's class; between two classes the
+boundary is the smooth curve where the interpolated indicator is 1/2 (no staircase of cells).
+Queries outside the raster clamp to its border (rays, by contrast, end at the border).
 """
 
 from __future__ import annotations
@@ -25,9 +29,13 @@ class Terrain:
 
     def __post_init__(self) -> None:
         if self.heights.ndim != 2 or min(self.heights.shape) < 2:
-            raise ValueError(f"heights must be a 2-D array of at least 2x2 nodes, got shape {self.heights.shape}")
+            raise ValueError(
+                f"heights must be a 2-D array of at least 2x2 nodes, got shape {self.heights.shape}"
+            )
         if self.classes.shape != self.heights.shape:
-            raise ValueError(f"classes shape {self.classes.shape} differs from heights shape {self.heights.shape}")
+            raise ValueError(
+                f"classes shape {self.classes.shape} differs from heights shape {self.heights.shape}"
+            )
         if not self.resolution > 0:
             raise ValueError(f"resolution must be > 0 metres, got {self.resolution}")
         if not np.all(np.isfinite(self.heights)):
@@ -103,11 +111,21 @@ class Terrain:
         return np.degrees(np.arctan(np.hypot(gx, gy)))
 
     def ground_class(self, x, y) -> np.ndarray:
-        """True ground class (uint8 raw id) at (x, y): the class of the nearest node."""
-        ny, nx = self.shape
-        i = np.clip(np.rint((np.asarray(x, dtype=np.float64) - self.origin[0]) / self.resolution), 0, nx - 1)
-        j = np.clip(np.rint((np.asarray(y, dtype=np.float64) - self.origin[1]) / self.resolution), 0, ny - 1)
-        return self.classes[j.astype(np.intp), i.astype(np.intp)]
+        """True ground class (uint8 raw id) at (x, y): the bilinear vote of the four nodes around it."""
+        return bilinear_vote(self.classes, *self._cell(x, y))
+
+
+def bilinear_vote(classes: np.ndarray, iu, iv, fu, fv) -> np.ndarray:
+    """Class with the largest summed bilinear weight among the 4 nodes of cells (iu, iv) at (fu, fv)."""
+    c = (classes[iv, iu], classes[iv, iu + 1], classes[iv + 1, iu], classes[iv + 1, iu + 1])
+    w = ((1 - fu) * (1 - fv), fu * (1 - fv), (1 - fu) * fv, fu * fv)
+    best_class, best_score = c[0], np.full(np.shape(fu), -1.0)
+    for k in range(4):
+        score = sum(np.where(c[m] == c[k], w[m], 0.0) for m in range(4))
+        better = score > best_score + 1e-12
+        best_class = np.where(better, c[k], best_class)
+        best_score = np.where(better, score, best_score)
+    return np.asarray(best_class, dtype=np.uint8)
 
 
 def flat_terrain(
@@ -116,7 +134,7 @@ def flat_terrain(
     """A flat square of side ``size`` metres at ``height``, of one class (default grass), centred at ``center``."""
     if not size > 0:
         raise ValueError(f"size must be > 0 metres, got {size}")
-    n = int(round(size / resolution)) + 1
+    n = round(size / resolution) + 1
     return Terrain(
         heights=np.full((n, n), height, dtype=np.float32),
         classes=np.full((n, n), class_id, dtype=np.uint8),

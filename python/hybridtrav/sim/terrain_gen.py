@@ -68,11 +68,16 @@ def generate_terrain(rng: np.random.Generator, size: float, resolution: float):
         raise ValueError(f"world size must be >= 20 m, got {size}")
     if not 0.02 <= resolution <= 0.5:
         raise ValueError(f"terrain resolution must lie in [0.02, 0.5] m, got {resolution}")
-    n_nodes = int(round(size / resolution)) + 1
+    n_nodes = round(size / resolution) + 1
     half = (n_nodes - 1) * resolution / 2
     origin = (-half, -half)
     shape = (n_nodes, n_nodes)
-    grid = F.Grid(_base_heights(rng, shape, resolution), _region_classes(rng, shape, resolution), origin, resolution)
+    grid = F.Grid(
+        _base_heights(rng, shape, resolution),
+        _region_classes(rng, shape, resolution),
+        origin,
+        resolution,
+    )
     path = PathCurve.random(rng, -half + 1.0, half - 1.0, x_start=-0.1 * size)
     at = path.point
     feats: list[dict] = []
@@ -93,7 +98,15 @@ def generate_terrain(rng: np.random.Generator, size: float, resolution: float):
     gx, gy = np.meshgrid(xs, ys)
     _pave(grid, path, gx, gy, s_concrete=32.0)
     del gx, gy
-    F.ditch(grid, at(5.0, 7.5), at(30.0, 7.5), width=3.0, depth=0.8, bottom_class=raw("mud"), bank_class=raw("dirt"))
+    F.ditch(
+        grid,
+        at(5.0, 7.5),
+        at(30.0, 7.5),
+        width=3.0,
+        depth=0.8,
+        bottom_class=raw("mud"),
+        bank_class=raw("dirt"),
+    )
     note("ditch", at(17.5, 7.5), depth=0.8, width=3.0)
     for k, step in enumerate(LEDGE_STEPS):
         c = at(6.0 + 5.0 * k, -9.0)

@@ -3,7 +3,8 @@
 Truth definitions (see also ``docs/sim.md``):
 
 * **height** ``h(x, y)``: the bilinear ground surface of :class:`Terrain` (obstacles excluded).
-* **class** at ``(x, y)``: the class of the nearest node, where a node takes the class of an
+* **class** at ``(x, y)``: the bilinear vote of the four nodes around it (see :mod:`terrain`), where
+  a node takes the class of an
   obstacle that occupies the vertical band ``[h, h + clearance]`` above it (default clearance
   1.5 m, about the height of a Warthog with its sensors: a canopy higher than that is not an obstacle
   to the robot) and the ground class otherwise. Where several obstacles share a node, the one with the
@@ -24,11 +25,14 @@ from hybridtrav.sim.culling import candidate_pairs
 from hybridtrav.sim.objects import Primitives, column_extent, intersect_pairs
 from hybridtrav.sim.raycast import HeightfieldTracer
 from hybridtrav.sim.semantics import cost_of
-from hybridtrav.sim.terrain import Terrain
+from hybridtrav.sim.terrain import Terrain, bilinear_vote
 
 DEFAULT_CLEARANCE_M = 1.5
 _PAIR_BUDGET = 4_000_000
-_BLOCK = (8, 8)  # rays per shared-approach block in a ray grid  # ray x primitive tests per chunk (bounds memory)
+_BLOCK = (
+    8,
+    8,
+)  # rays per shared-approach block in a ray grid  # ray x primitive tests per chunk (bounds memory)
 
 
 @dataclass
@@ -72,7 +76,13 @@ class World:
         if not len(prims):
             return
         # Grow footprints by half a cell so that thin obstacles (fence rails, posts) cover a node.
-        grown = Primitives(prims.kind, prims.class_id, prims.center, prims.half + [t.resolution / 2, t.resolution / 2, 0], prims.yaw)
+        grown = Primitives(
+            prims.kind,
+            prims.class_id,
+            prims.center,
+            prims.half + [t.resolution / 2, t.resolution / 2, 0],
+            prims.yaw,
+        )
         radius = np.hypot(grown.half[:, 0], grown.half[:, 1])
         costs = np.array([cost_of(int(c)) for c in prims.class_id])
         best_cost = np.full((ny, nx), -1.0)
@@ -85,7 +95,9 @@ class World:
             j1 = min(ny - 1, int(np.ceil((cy + radius[j] - y0) / t.resolution)))
             if i0 > i1 or j0 > j1:
                 continue
-            gx, gy = np.meshgrid(x0 + t.resolution * np.arange(i0, i1 + 1), y0 + t.resolution * np.arange(j0, j1 + 1))
+            gx, gy = np.meshgrid(
+                x0 + t.resolution * np.arange(i0, i1 + 1), y0 + t.resolution * np.arange(j0, j1 + 1)
+            )
             lo, hi = column_extent(grown, gx.ravel(), gy.ravel(), np.full(gx.size, j))
             lo, hi = lo.reshape(gx.shape), hi.reshape(gx.shape)
             ground = t.heights[j0 : j1 + 1, i0 : i1 + 1]
@@ -102,7 +114,7 @@ class World:
         return self.terrain.height(x, y)
 
     def ground_class(self, x, y) -> np.ndarray:
-        """True ground class at (x, y) (nearest node), ignoring obstacles."""
+        """True ground class at (x, y) (bilinear vote of the ground classes), ignoring obstacles."""
         return self.terrain.ground_class(x, y)
 
     def class_raster(self) -> np.ndarray:
@@ -110,13 +122,10 @@ class World:
         return np.where(self.obstacle_class > 0, self.obstacle_class, self.terrain.classes)
 
     def class_at(self, x, y) -> np.ndarray:
-        """True class at (x, y): the class raster at the nearest node (see the module docstring)."""
-        t = self.terrain
-        ny, nx = t.shape
-        i = np.clip(np.rint((np.asarray(x, dtype=np.float64) - t.origin[0]) / t.resolution), 0, nx - 1).astype(np.intp)
-        j = np.clip(np.rint((np.asarray(y, dtype=np.float64) - t.origin[1]) / t.resolution), 0, ny - 1).astype(np.intp)
-        oc = self.obstacle_class[j, i]
-        return np.where(oc > 0, oc, t.classes[j, i]).astype(np.uint8)
+        """True class at (x, y): the bilinear vote (as for the ground class) over the class raster."""
+        if not hasattr(self, "_class_raster"):
+            self._class_raster = self.class_raster()
+        return bilinear_vote(self._class_raster, *self.terrain._cell(x, y))
 
     # ---- rays ----------------------------------------------------------------------------------
     def _obstacle_hits(self, o: np.ndarray, d: np.ndarray, t_max: np.ndarray):
@@ -168,11 +177,21 @@ class World:
             rel = centers[None, :, :] - o[s:e, None, :]
             tc = np.einsum("nk,nmk->nm", d[s:e], rel)
             d2 = (rel * rel).sum(2) - tc * tc
-            cand = (d2 <= radii[None, :] ** 2) & (tc >= -radii[None, :]) & (tc - radii[None, :] <= t_max[s:e, None])
+            cand = (
+                (d2 <= radii[None, :] ** 2)
+                & (tc >= -radii[None, :])
+                & (tc - radii[None, :] <= t_max[s:e, None])
+            )
             ri, ci = np.nonzero(cand)
             yield ri + s, ci
 
-    def raycast(self, origins, directions, max_range: float | np.ndarray, grid: tuple[int, int] | None = None) -> RayHits:
+    def raycast(
+        self,
+        origins,
+        directions,
+        max_range: float | np.ndarray,
+        grid: tuple[int, int] | None = None,
+    ) -> RayHits:
         """First surface hit (ground or obstacle) of rays from ``origins`` ((3,) or (N, 3)) along unit
         ``directions`` (N, 3), up to ``max_range`` metres (scalar or (N,)).
 

@@ -11,7 +11,10 @@ from hybridtrav.sim.world import DEFAULT_CLEARANCE_M, World
 
 
 def generate_world(
-    seed: int = 0, size: float = 200.0, resolution: float = 0.1, clearance: float = DEFAULT_CLEARANCE_M
+    seed: int = 0,
+    size: float = 200.0,
+    resolution: float = 0.1,
+    clearance: float = DEFAULT_CLEARANCE_M,
 ) -> World:
     """Build the world of ``seed``: a ``size`` x ``size`` m map centred at the origin, terrain nodes
     every ``resolution`` m. The same arguments always give the identical world (numpy Generator)."""

@@ -49,13 +49,15 @@ def atomic_write(path: Path, data: bytes) -> None:
 
 def frame_stem(index: int, stamp: float) -> str:
     """RELLIS-3D image stem ``frameNNNNNN-<sec>_<msec>`` for frame ``index`` at time ``stamp`` (s)."""
-    msec_total = int(round(stamp * 1000.0))
+    msec_total = round(stamp * 1000.0)
     return f"frame{index:06d}-{msec_total // 1000}_{msec_total % 1000:03d}"
 
 
 def encode_image(rgb: np.ndarray, quality: int = 92) -> bytes:
     """JPEG bytes of an (H, W, 3) uint8 RGB image."""
-    ok, buf = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality])
+    ok, buf = cv2.imencode(
+        ".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, quality]
+    )
     if not ok:
         raise RuntimeError("OpenCV failed to encode a JPEG")
     return buf.tobytes()
@@ -110,7 +112,9 @@ def transforms_yaml(t_lidar_camera: np.ndarray) -> bytes:
     return yaml.safe_dump(doc, sort_keys=False).encode()
 
 
-def odometry_text(stamps: np.ndarray, poses: np.ndarray, covariances: np.ndarray, eulers: np.ndarray) -> bytes:
+def odometry_text(
+    stamps: np.ndarray, poses: np.ndarray, covariances: np.ndarray, eulers: np.ndarray
+) -> bytes:
     """``odometry.txt``: per line stamp, x y z roll pitch yaw (odometry T_world_body) and the 36
     row-major covariance entries in the same (x, y, z, roll, pitch, yaw) order."""
     lines = ["# stamp x y z roll pitch yaw cov[6x6 row-major, order x y z roll pitch yaw]\n"]
@@ -130,7 +134,11 @@ def npz_bytes(**arrays) -> bytes:
             member = io.BytesIO()
             np.lib.format.write_array(member, value, allow_pickle=False)
             method = zipfile.ZIP_STORED if value.dtype.kind == "f" else zipfile.ZIP_DEFLATED
-            archive.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=(2020, 1, 1, 0, 0, 0)), member.getvalue(), method)
+            archive.writestr(
+                zipfile.ZipInfo(f"{name}.npy", date_time=(2020, 1, 1, 0, 0, 0)),
+                member.getvalue(),
+                method,
+            )
     return buf.getvalue()
 
 
