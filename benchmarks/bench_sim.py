@@ -5,6 +5,9 @@ uses the default 200 m world, the OS1-64 and a 640x400 camera (the segmentation 
 size; intrinsics scaled from RELLIS-3D's 1920x1200), two worker processes. Parts are timed in
 this process, one frame each (median of a few), including a full-resolution 1920x1200 render.
 The lower bound beside them is the time to encode and write one frame's files without simulating.
+The parts are CPU seconds of one process; the sequence is reported as wall time and as CPU time
+summed over its processes, with the machine's load average, because the 2 cores are shared with
+other jobs and wall time then measures the neighbours as much as the simulator.
 """
 
 from __future__ import annotations
@@ -18,11 +21,12 @@ import numpy as np
 
 
 def _best(fn, repeats: int) -> float:
+    """Median CPU seconds of ``fn`` (this process): robust to other tenants on a shared machine."""
     times = []
     for _ in range(repeats):
-        start = time.perf_counter()
+        start = time.process_time()
         fn()
-        times.append(time.perf_counter() - start)
+        times.append(time.process_time() - start)
     return float(np.median(times))
 
 
@@ -42,10 +46,11 @@ def run(ctx) -> list[dict]:
     from hybridtrav.sim.sequence import SimConfig, simulate_sequence
 
     frames = 20 if ctx.quick else 100
+    load_before = os.getloadavg()[0]
     rows: list[dict] = []
-    start = time.perf_counter()
+    start = time.process_time()
     world = generate_world(0)
-    t_world = time.perf_counter() - start
+    t_world = time.process_time() - start
     poses = drive_poses(world, 100)
     rng = np.random.default_rng(0)
     look = Appearance(rng)
@@ -70,11 +75,15 @@ def run(ctx) -> list[dict]:
         before = os.times()
         start = time.perf_counter()
         simulate_sequence(Path(tmp), SimConfig(seed=0, frames=frames, workers=2), world=world)
-        wall = time.perf_counter() - start + t_world
+        wall = time.perf_counter() - start + t_world  # world generation counted at its CPU time
         after = os.times()
     cpu = (after.user - before.user) + (after.children_user - before.children_user) + t_world
     label = f"{frames}-frame OS1-64 + 640x400 camera sequence"
-    note = "default 200 m world incl. its generation, 2 worker processes, all files written"
+    load = max(load_before, os.getloadavg()[0])
+    note = (
+        "default 200 m world incl. its generation, 2 worker processes, all files written; "
+        f"load average {load:.1f} on 2 cores during the run"
+    )
     rows.append(
         {
             "figure": f"{label}, wall time",
@@ -90,12 +99,12 @@ def run(ctx) -> list[dict]:
             "value": round(cpu, 1),
             "unit": "s",
             "target": "",
-            "note": "user time of the parent and its workers",
+            "note": "user time of the parent and its workers; / 2 = wall time on 2 idle cores",
         }
     )
     rows.append(
         {
-            "figure": "camera render 640x400 (one frame)",
+            "figure": "camera render 640x400, CPU per frame",
             "value": round(r_cam, 3),
             "unit": "s",
             "target": "",
@@ -104,7 +113,7 @@ def run(ctx) -> list[dict]:
     )
     rows.append(
         {
-            "figure": "camera render 1920x1200 (one frame)",
+            "figure": "camera render 1920x1200, CPU per frame",
             "value": round(r_full, 3),
             "unit": "s",
             "target": "",
@@ -113,7 +122,7 @@ def run(ctx) -> list[dict]:
     )
     rows.append(
         {
-            "figure": "OS1-64 scan (one frame)",
+            "figure": "OS1-64 scan, CPU per frame",
             "value": round(r_lidar, 3),
             "unit": "s",
             "target": "",
@@ -122,7 +131,7 @@ def run(ctx) -> list[dict]:
     )
     rows.append(
         {
-            "figure": "encode + write one frame (lower bound)",
+            "figure": "encode + write one frame, CPU (lower bound)",
             "value": round(r_write, 3),
             "unit": "s",
             "target": "",
@@ -131,7 +140,7 @@ def run(ctx) -> list[dict]:
     )
     rows.append(
         {
-            "figure": "world generation (200 m x 200 m, 0.1 m)",
+            "figure": "world generation 200 m x 200 m at 0.1 m, CPU",
             "value": round(t_world, 2),
             "unit": "s",
             "target": "",
@@ -140,7 +149,7 @@ def run(ctx) -> list[dict]:
     )
     rows.append(
         {
-            "figure": "traversability truth raster",
+            "figure": "traversability truth raster, CPU",
             "value": round(r_truth, 2),
             "unit": "s",
             "target": "",

@@ -135,7 +135,7 @@ def render(
     label[miss & (dirs[:, 2] >= 0)] = raw("sky")
     label[miss & (dirs[:, 2] < 0)] = raw("void")
     if pixel_noise > 0:
-        rgb += rng.standard_normal(rgb.shape) * pixel_noise
+        rgb += rng.standard_normal(rgb.shape, dtype=np.float32) * np.float32(pixel_noise)
     shape = (camera.height, camera.width)
     return Rendering(
         rgb=np.clip(rgb, 0, 255).astype(np.uint8).reshape(*shape, 3),

@@ -62,8 +62,10 @@ class Primitives:
         return len(self.kind)
 
     def bounding_radius(self) -> np.ndarray:
-        """Radius (M,) of a sphere about each centre that contains the primitive."""
-        return np.linalg.norm(self.half, axis=1)
+        """Radius (M,) of a sphere about each centre that contains the primitive (tight for
+        ellipsoids: their longest semi-axis; boxes and cylinders: their corners)."""
+        corner = np.linalg.norm(self.half, axis=1)
+        return np.where(self.kind == ELLIPSOID, self.half.max(axis=1), corner)
 
     def subset(self, mask: np.ndarray) -> Primitives:
         """The rows selected by a boolean or index array."""
@@ -91,15 +93,18 @@ def _from_local_normal(prims: Primitives, j: np.ndarray, n: np.ndarray) -> np.nd
     return out / np.maximum(np.linalg.norm(out, axis=1, keepdims=True), 1e-12)
 
 
-def intersect_pairs(prims: Primitives, j: np.ndarray, o: np.ndarray, d: np.ndarray):
+def intersect_pairs(
+    prims: Primitives, j: np.ndarray, o: np.ndarray, d: np.ndarray, with_normals: bool = True
+):
     """Exact entry of rays ``(o, d)`` (K, 3) into primitives ``j`` (K,): return (t, normal).
 
     ``t`` is ``inf`` where the ray misses or the entry lies behind the origin (a ray starting inside
-    a volume hits it at t = 0). Normals are unit outward normals in the world frame.
+    a volume hits it at t = 0). Normals are unit outward normals in the world frame (``None``
+    when ``with_normals`` is false, which saves work when only the nearest hit will be kept).
     """
     k = len(j)
     t = np.full(k, np.inf)
-    normal = np.zeros((k, 3))
+    normal = np.zeros((k, 3)) if with_normals else None
     lo, ld = _to_local(prims, j, o, d)
     half = prims.half[j]
     kind = prims.kind[j]
@@ -115,11 +120,12 @@ def intersect_pairs(prims: Primitives, j: np.ndarray, o: np.ndarray, d: np.ndarr
             tnear, tfar = tn.max(1), tf.min(1)
             axis = tn.argmax(1)
             ok = (tnear <= tfar) & (tfar >= 0)
-            tt = np.where(ok, np.maximum(tnear, 0.0), np.inf)
-            nl = np.zeros((m.sum(), 3))
-            rows = np.arange(len(axis))
-            nl[rows, axis] = -np.sign(ld[m][rows, axis])
-            t[m], normal[m] = tt, nl
+            t[m] = np.where(ok, np.maximum(tnear, 0.0), np.inf)
+            if with_normals:
+                nl = np.zeros((m.sum(), 3))
+                rows = np.arange(len(axis))
+                nl[rows, axis] = -np.sign(ld[m][rows, axis])
+                normal[m] = nl
         # Ellipsoids: scale to a unit sphere.
         m = kind == ELLIPSOID
         if m.any():
@@ -131,8 +137,10 @@ def intersect_pairs(prims: Primitives, j: np.ndarray, o: np.ndarray, d: np.ndarr
             root = np.sqrt(np.maximum(disc, 0.0))
             t1, t2 = (-b - root) / a, (-b + root) / a
             tt = np.where(disc < 0, np.inf, np.where(t1 >= 0, t1, np.where(t2 >= 0, 0.0, np.inf)))
-            p = so + np.where(np.isfinite(tt), tt, 0.0)[:, None] * sd
-            t[m], normal[m] = tt, p / half[m]
+            t[m] = tt
+            if with_normals:
+                p = so + np.where(np.isfinite(tt), tt, 0.0)[:, None] * sd
+                normal[m] = p / half[m]
         # Vertical cylinders: side wall plus the top and bottom discs.
         m = kind == CYLINDER
         if m.any():
@@ -155,11 +163,14 @@ def intersect_pairs(prims: Primitives, j: np.ndarray, o: np.ndarray, d: np.ndarr
                 t_cap = np.where(ok & (tc < t_cap), tc, t_cap)
             inside = (cc <= 0) & (np.abs(po[:, 2]) <= hz)
             tt = np.where(inside, 0.0, np.minimum(t_side, t_cap))
-            p = po + np.where(np.isfinite(tt), tt, 0.0)[:, None] * pd
-            nl = np.stack([p[:, 0], p[:, 1], np.zeros(len(r))], 1)
-            capn = np.stack([np.zeros(len(r)), np.zeros(len(r)), np.sign(p[:, 2])], 1)
-            nl = np.where((t_cap < t_side)[:, None], capn, nl)
-            t[m], normal[m] = tt, nl
+            t[m] = tt
+            if with_normals:
+                p = po + np.where(np.isfinite(tt), tt, 0.0)[:, None] * pd
+                nl = np.stack([p[:, 0], p[:, 1], np.zeros(len(r))], 1)
+                capn = np.stack([np.zeros(len(r)), np.zeros(len(r)), np.sign(p[:, 2])], 1)
+                normal[m] = np.where((t_cap < t_side)[:, None], capn, nl)
+    if not with_normals:
+        return t, None
     return t, _from_local_normal(prims, j, normal)
 
 

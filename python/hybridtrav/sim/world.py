@@ -147,17 +147,22 @@ class World:
             for s in range(0, len(ri), _PAIR_BUDGET):
                 r, c = ri[s : s + _PAIR_BUDGET], ci[s : s + _PAIR_BUDGET]
                 oo = np.broadcast_to(o, (len(r), 3)) if single else o[r]
-                tt, nn = intersect_pairs(prims, js[c], oo, d[r])
+                tt, _ = intersect_pairs(prims, js[c], oo, d[r], with_normals=False)
                 ok = np.isfinite(tt) & (tt <= t_max[r])
-                r, c, tt, nn = r[ok], c[ok], tt[ok], nn[ok]
+                r, c, tt = r[ok], c[ok], tt[ok]
                 order = np.lexsort((tt, r))
-                r, c, tt, nn = r[order], c[order], tt[order], nn[order]
+                r, c, tt = r[order], c[order], tt[order]
                 first = np.ones(len(r), dtype=bool)
                 first[1:] = r[1:] != r[:-1]
-                r, c, tt, nn = r[first], c[first], tt[first], nn[first]
+                r, c, tt = r[first], c[first], tt[first]
                 better = tt < best_t[r]
-                r, c, tt, nn = r[better], c[better], tt[better], nn[better]
-                best_t[r], best_j[r], best_n[r] = tt, js[c], nn
+                r, c, tt = r[better], c[better], tt[better]
+                best_t[r], best_j[r] = tt, js[c]
+        # Normals only for the winning hits.
+        won = np.nonzero(best_j >= 0)[0]
+        if len(won):
+            oo = np.broadcast_to(o, (len(won), 3)) if single else o[won]
+            _, best_n[won] = intersect_pairs(prims, best_j[won], oo, d[won])
         return best_t, best_j, best_n
 
     @staticmethod
@@ -202,8 +207,7 @@ class World:
         o = np.asarray(origins, dtype=np.float64)
         if o.shape != (3,) and o.shape != d.shape:
             raise ValueError(f"origins must be (3,) or {d.shape}, got {o.shape}")
-        norms = np.linalg.norm(d, axis=1)
-        if len(d) and not np.allclose(norms, 1.0, atol=1e-6):
+        if len(d) and np.abs(np.einsum("ij,ij->i", d, d) - 1.0).max() > 2e-6:
             raise ValueError("directions must be unit vectors")
         t_max = np.broadcast_to(np.asarray(max_range, dtype=np.float64), (len(d),)).copy()
         t_obj, j_obj, n_obj = self._obstacle_hits(o, d, t_max)
