@@ -82,7 +82,7 @@ def run(ctx) -> list[dict]:
     load = max(load_before, os.getloadavg()[0])
     note = (
         "default 200 m world incl. its generation, 2 worker processes, all files written; "
-        f"load average {load:.1f} on 2 cores during the run"
+        f"1-min load average {load:.1f} on the 2 cores (the run itself adds 2)"
     )
     rows.append(
         {

@@ -170,7 +170,7 @@ def test_bad_inputs_are_refused():
 
 
 def test_public_names_resolve():
-    import hybridtrav.sim as sim
+    from hybridtrav import sim
 
     assert sorted(sim.__all__) == sorted(sim._LAZY)
     for name in sim.__all__:

@@ -156,7 +156,7 @@ def scan(
     valid = hits.hit & ~drop & (r >= model.min_range) & (r <= model.max_range)
     r = np.where(valid, r, 0.0)
     xyz = (d_sensor * r[:, None]).astype(np.float32)
-    cos_inc = np.abs((hits.normal * d_world).sum(1))
+    cos_inc = np.abs(np.einsum("ij,ij->i", hits.normal, d_world))
     intensity = np.where(
         valid,
         _REFLECTIVITY_LUT[hits.class_id] * (0.3 + 0.7 * cos_inc) / (1.0 + 0.01 * r) * 0.01,

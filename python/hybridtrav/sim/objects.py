@@ -117,7 +117,8 @@ def intersect_pairs(
             tb = (half[m] - lo[m]) * inv
             tn = np.where(np.isnan(ta), -np.inf, np.minimum(ta, tb))
             tf = np.where(np.isnan(tb), np.inf, np.maximum(ta, tb))
-            tnear, tfar = tn.max(1), tf.min(1)
+            tnear = np.maximum(np.maximum(tn[:, 0], tn[:, 1]), tn[:, 2])
+            tfar = np.minimum(np.minimum(tf[:, 0], tf[:, 1]), tf[:, 2])
             axis = tn.argmax(1)
             ok = (tnear <= tfar) & (tfar >= 0)
             t[m] = np.where(ok, np.maximum(tnear, 0.0), np.inf)
@@ -130,9 +131,9 @@ def intersect_pairs(
         m = kind == ELLIPSOID
         if m.any():
             so, sd = lo[m] / half[m], ld[m] / half[m]
-            a = (sd * sd).sum(1)
-            b = (so * sd).sum(1)
-            cc = (so * so).sum(1) - 1.0
+            a = np.einsum("ij,ij->i", sd, sd)
+            b = np.einsum("ij,ij->i", so, sd)
+            cc = np.einsum("ij,ij->i", so, so) - 1.0
             disc = b * b - a * cc
             root = np.sqrt(np.maximum(disc, 0.0))
             t1, t2 = (-b - root) / a, (-b + root) / a
@@ -159,7 +160,7 @@ def intersect_pairs(
             for sign in (1.0, -1.0):
                 tc = (sign * hz - po[:, 2]) / pd[:, 2]
                 pc = po[:, :2] + tc[:, None] * pd[:, :2]
-                ok = (tc >= 0) & ((pc**2).sum(1) <= r * r) & (sign * pd[:, 2] < 0)
+                ok = (tc >= 0) & (pc[:, 0] ** 2 + pc[:, 1] ** 2 <= r * r) & (sign * pd[:, 2] < 0)
                 t_cap = np.where(ok & (tc < t_cap), tc, t_cap)
             inside = (cc <= 0) & (np.abs(po[:, 2]) <= hz)
             tt = np.where(inside, 0.0, np.minimum(t_side, t_cap))

@@ -244,8 +244,8 @@ class HeightfieldTracer:
                     result[idx[hit]] = t_hit[crossed]
                     alive[hit] = False
             t = t_new
-            if not alive.all():
-                keep = np.nonzero(alive)[0]
+            keep = np.flatnonzero(alive)
+            if len(keep) < len(idx):
                 st, t, level, idx = st[:, keep], t[keep], level[keep], idx[keep]
         else:
             errstate.__exit__(None, None, None)

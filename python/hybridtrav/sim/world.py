@@ -171,8 +171,8 @@ class World:
         if o.ndim == 1:
             ri, ci = candidate_pairs(o, d, centers, radii)
             rel = centers[ci] - o
-            tc = (d[ri] * rel).sum(1)
-            d2 = (rel * rel).sum(1) - tc * tc
+            tc = np.einsum("ij,ij->i", d[ri], rel)
+            d2 = np.einsum("ij,ij->i", rel, rel) - tc * tc
             ok = (d2 <= radii[ci] ** 2) & (tc >= -radii[ci]) & (tc - radii[ci] <= t_max[ri])
             yield ri[ok], ci[ok]
             return
