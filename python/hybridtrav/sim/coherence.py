@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from hybridtrav.sim.raycast import _ABOVE_EPS, HeightfieldTracer
+from hybridtrav.sim.raycast import _ABOVE_EPS, _MAX_ITERATIONS, HeightfieldTracer
 
 
 def _blocks(grid: np.ndarray, block: tuple[int, int]):
@@ -57,7 +57,9 @@ def cone_march(
     level = np.full(k, tracer.levels - 1)
     top_level = tracer.levels - 1
     with np.errstate(divide="ignore", invalid="ignore"):
-        while len(idx):
+        for _ in range(_MAX_ITERATIONS):
+            if not len(idx):
+                break
             px, py, pz = origin[0] + t * dx, origin[1] + t * dy, origin[2] + t * dz
             rho = sig * t
             tile = tracer._tiles[level]
@@ -85,6 +87,10 @@ def cone_march(
             keep = ~done
             idx, t, level, dx, dy, dz, hxy, sig, tend = (
                 a[keep] for a in (idx, t, level, dx, dy, dz, hxy, sig, tend)
+            )
+        else:
+            raise RuntimeError(
+                f"cone march: {len(idx)} cones not finished after {_MAX_ITERATIONS} steps"
             )
     return safe
 
