@@ -1,0 +1,111 @@
+// Geometric cost t_g (seed paper eq. 4) over a GridMap; see geometric_traversability.hpp.
+#include "hybridtrav/geometric_traversability.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "hybridtrav/plane_fit.hpp"
+#include "hybridtrav/step_height.hpp"
+
+namespace hybridtrav {
+namespace {
+
+void require_positive(double value, const char* field) {
+    if (!(value > 0) || !std::isfinite(value)) {
+        throw std::invalid_argument(std::string("GeometricConfig.") + field + " must be a positive finite number, got " +
+                                    std::to_string(value));
+    }
+}
+
+void require_weight(double value, const char* field) {
+    if (!(value >= 0) || !std::isfinite(value)) {
+        throw std::invalid_argument(std::string("GeometricConfig.") + field + " must be >= 0, got " +
+                                    std::to_string(value));
+    }
+}
+
+LayerMatrix& output_layer(GridMap& map, const std::string& name) {
+    if (!map.has_layer(name)) map.add_layer(name);
+    return map.layer(name);
+}
+
+}  // namespace
+
+void GeometricConfig::validate() const {
+    require_positive(critical_slope, "critical_slope");
+    if (critical_slope >= M_PI / 2) {
+        throw std::invalid_argument("GeometricConfig.critical_slope must be below pi/2 rad (90 deg), got " +
+                                    std::to_string(critical_slope));
+    }
+    require_positive(critical_roughness, "critical_roughness");
+    require_positive(critical_step, "critical_step");
+    require_weight(weight_slope, "weight_slope");
+    require_weight(weight_roughness, "weight_roughness");
+    require_weight(weight_step, "weight_step");
+    const double sum = weight_slope + weight_roughness + weight_step;
+    if (std::abs(sum - 1.0) > 1e-6) {
+        throw std::invalid_argument("GeometricConfig weights (slope, roughness, step) must sum to 1, got " +
+                                    std::to_string(sum));
+    }
+    require_positive(plane_fit_radius, "plane_fit_radius");
+    require_positive(step_first_radius, "step_first_radius");
+    require_positive(step_second_radius, "step_second_radius");
+    if (step_critical_cells < 1) {
+        throw std::invalid_argument("GeometricConfig.step_critical_cells must be >= 1, got " +
+                                    std::to_string(step_critical_cells));
+    }
+    if (!(step_count_ratio > 0 && step_count_ratio <= 1)) {
+        throw std::invalid_argument("GeometricConfig.step_count_ratio must be in (0, 1], got " +
+                                    std::to_string(step_count_ratio));
+    }
+    if (!(min_valid_fraction > 0 && min_valid_fraction <= 1)) {
+        throw std::invalid_argument("GeometricConfig.min_valid_fraction must be in (0, 1], got " +
+                                    std::to_string(min_valid_fraction));
+    }
+}
+
+float geometric_cost(float slope, float roughness, float step, const GeometricConfig& config) {
+    // A known property over its limit is lethal whatever the others are (NaN > x is false).
+    if (slope > config.critical_slope || roughness > config.critical_roughness || step > config.critical_step) {
+        return 1.0f;
+    }
+    if (!std::isfinite(slope) || !std::isfinite(roughness) || !std::isfinite(step)) {
+        return std::numeric_limits<float>::quiet_NaN();
+    }
+    const double cost = config.weight_slope * slope / config.critical_slope +
+                        config.weight_roughness * roughness / config.critical_roughness +
+                        config.weight_step * step / config.critical_step;
+    return static_cast<float>(std::min(1.0, std::max(0.0, cost)));
+}
+
+void compute_geometric_traversability(GridMap& map, const GeometricConfig& config, const GeometricLayers& layers) {
+    config.validate();
+    if (!map.has_layer(layers.elevation)) {
+        throw std::invalid_argument("GridMap has no layer '" + layers.elevation +
+                                    "' (the elevation the geometric traversability is computed from)");
+    }
+    const double resolution = map.resolution();
+    const int fit_half = window_half_width(config.plane_fit_radius, resolution);
+    StepWindows windows;
+    windows.first_half = window_half_width(config.step_first_radius, resolution);
+    windows.second_half = window_half_width(config.step_second_radius, resolution);
+    windows.critical_cells = config.step_critical_cells;
+    windows.count_height = config.step_count_ratio * config.critical_step;
+
+    // Output layers first: adding a layer must not invalidate the elevation reference afterwards.
+    LayerMatrix& slope = output_layer(map, layers.slope);
+    LayerMatrix& roughness = output_layer(map, layers.roughness);
+    LayerMatrix& step = output_layer(map, layers.step_height);
+    LayerMatrix& cost = output_layer(map, layers.cost);
+    const LayerMatrix& elevation = map.layer(layers.elevation);
+
+    fit_local_planes(elevation, resolution, fit_half, config.min_valid_fraction, slope, roughness);
+    compute_step_height(elevation, windows, step);
+    for (Eigen::Index i = 0; i < cost.size(); ++i) {
+        cost.data()[i] = geometric_cost(slope.data()[i], roughness.data()[i], step.data()[i], config);
+    }
+}
+
+}  // namespace hybridtrav

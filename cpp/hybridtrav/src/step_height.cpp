@@ -1,0 +1,57 @@
+// Step height with the second-window correction (see step_height.hpp).
+#include "hybridtrav/step_height.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "hybridtrav/sliding_extrema.hpp"
+#include "hybridtrav/summed_area.hpp"
+
+namespace hybridtrav {
+
+void compute_step_height(const LayerMatrix& elevation, const StepWindows& windows, LayerMatrix& step) {
+    if (windows.first_half < 0 || windows.second_half < 0) {
+        throw std::invalid_argument("step window half-widths must be >= 0");
+    }
+    if (!(windows.count_height > 0)) {
+        throw std::invalid_argument("step count height must be > 0, got " + std::to_string(windows.count_height));
+    }
+    if (windows.critical_cells < 1) {
+        throw std::invalid_argument("step critical cell number must be >= 1, got " +
+                                    std::to_string(windows.critical_cells));
+    }
+    const int rows = static_cast<int>(elevation.rows());
+    const int cols = static_cast<int>(elevation.cols());
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    LayerMatrix high, low;
+    sliding_max(elevation, windows.first_half, high);
+    sliding_min(elevation, windows.first_half, low);
+    LayerMatrix difference(rows, cols);
+    for (Eigen::Index i = 0; i < elevation.size(); ++i) {
+        difference.data()[i] = std::isfinite(elevation.data()[i]) ? high.data()[i] - low.data()[i] : nan;
+    }
+    LayerMatrix largest;
+    sliding_max(difference, windows.second_half, largest);
+    const float tau = static_cast<float>(windows.count_height);
+    SummedAreaTable<int> above;
+    above.build(rows, cols, [&](int r, int c) { return difference(r, c) > tau ? 1 : 0; });
+    step.resize(rows, cols);
+    const float inverse_critical = 1.0f / static_cast<float>(windows.critical_cells);
+    for (int r = 0; r < rows; ++r) {
+        for (int c = 0; c < cols; ++c) {
+            if (!std::isfinite(elevation(r, c))) {
+                step(r, c) = nan;
+                continue;
+            }
+            const float dmax = largest(r, c);
+            const float count = static_cast<float>(above.centered_sum(r, c, windows.second_half));
+            const float supported = dmax * std::min(1.0f, count * inverse_critical);
+            step(r, c) = std::max(std::min(dmax, tau), supported);
+        }
+    }
+}
+
+}  // namespace hybridtrav

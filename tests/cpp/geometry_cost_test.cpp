@@ -1,0 +1,88 @@
+// Geometric cost t_g (seed eq. 4): weights, the critical-value veto, unknown cells, bad configs.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "geometry_test_maps.hpp"
+#include "hybridtrav/geometric_traversability.hpp"
+
+using namespace hybridtrav;
+
+namespace {
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+GeometricConfig config() {
+    GeometricConfig c;
+    c.critical_slope = 0.5;
+    c.critical_roughness = 0.1;
+    c.critical_step = 0.2;
+    c.weight_slope = 0.5;
+    c.weight_roughness = 0.3;
+    c.weight_step = 0.2;
+    return c;
+}
+}  // namespace
+
+TEST(GeometricCost, WeightedSumBelowTheCriticalValues) {
+    const GeometricConfig c = config();
+    EXPECT_FLOAT_EQ(geometric_cost(0.0f, 0.0f, 0.0f, c), 0.0f);
+    EXPECT_FLOAT_EQ(geometric_cost(0.25f, 0.05f, 0.1f, c), 0.5f * 0.5f + 0.3f * 0.5f + 0.2f * 0.5f);
+    EXPECT_FLOAT_EQ(geometric_cost(0.5f, 0.1f, 0.2f, c), 1.0f);  // all exactly critical: sum of weights
+}
+
+TEST(GeometricCost, IsOneExactlyWhenACriticalValueIsExceeded) {
+    const GeometricConfig c = config();
+    const float above = 1.0001f, below = 0.999f;
+    EXPECT_EQ(geometric_cost(0.5f * above, 0.0f, 0.0f, c), 1.0f);
+    EXPECT_EQ(geometric_cost(0.0f, 0.1f * above, 0.0f, c), 1.0f);
+    EXPECT_EQ(geometric_cost(0.0f, 0.0f, 0.2f * above, c), 1.0f);
+    EXPECT_NEAR(geometric_cost(0.5f * below, 0.0f, 0.0f, c), 0.5 * 0.999, 1e-6);
+    EXPECT_LT(geometric_cost(0.5f * below, 0.1f * below, 0.2f * below, c), 1.0f);
+}
+
+TEST(GeometricCost, UnknownPropertiesGiveUnknownUnlessAKnownOneIsLethal) {
+    const GeometricConfig c = config();
+    EXPECT_TRUE(std::isnan(geometric_cost(kNaN, 0.0f, 0.0f, c)));
+    EXPECT_TRUE(std::isnan(geometric_cost(0.1f, 0.0f, kNaN, c)));
+    EXPECT_EQ(geometric_cost(kNaN, kNaN, 0.5f, c), 1.0f);
+}
+
+TEST(GeometricTraversability, AddsTheFourLayersOnARamp) {
+    GridMap map = geometry_test::plane(10.0, 0.0, 4.0, 0.1);
+    GeometricConfig c = config();
+    c.critical_step = 0.5;  // a 10 deg ramp rises 0.018 m per cell: the step layer sees the ramp
+    compute_geometric_traversability(map, c);
+    for (const char* name : {"slope", "roughness", "step_height", "geometric_cost"}) EXPECT_TRUE(map.has_layer(name));
+    const double s = 10 * M_PI / 180;
+    EXPECT_NEAR(map.at("slope", {20, 20}), s, 1e-5);
+    EXPECT_NEAR(map.at("roughness", {20, 20}), 0.0, 1e-4);
+    // step: max - min over a 3 x 3 window of a ramp = 2 cells x 0.1 m x tan(10 deg), below tau.
+    const double step = 0.2 * std::tan(s);
+    EXPECT_NEAR(map.at("step_height", {20, 20}), step, 1e-4);
+    EXPECT_NEAR(map.at("geometric_cost", {20, 20}), 0.5 * s / 0.5 + 0.2 * step / 0.5, 1e-4);
+    EXPECT_TRUE(std::isnan(map.at("geometric_cost", {0, 0})));  // corner: no plane fit
+}
+
+TEST(GeometricTraversability, RefusesBadInput) {
+    GridMap map({2.0, 2.0}, 0.1, {0.0, 0.0});
+    EXPECT_THROW(compute_geometric_traversability(map, config()), std::invalid_argument);  // no elevation
+    map.add_layer("elevation", 0.0f);
+    auto refused = [&](auto&& change) {
+        GeometricConfig c = config();
+        change(c);
+        EXPECT_THROW(compute_geometric_traversability(map, c), std::invalid_argument);
+    };
+    refused([](GeometricConfig& c) { c.critical_slope = 0; });
+    refused([](GeometricConfig& c) { c.critical_slope = 2.0; });
+    refused([](GeometricConfig& c) { c.critical_roughness = -0.1; });
+    refused([](GeometricConfig& c) { c.critical_step = 0; });
+    refused([](GeometricConfig& c) { c.weight_step = 0.1; });  // sum 0.9
+    refused([](GeometricConfig& c) { c.weight_slope = -0.5; c.weight_roughness = 1.3; });
+    refused([](GeometricConfig& c) { c.plane_fit_radius = 0; });
+    refused([](GeometricConfig& c) { c.step_first_radius = -1; });
+    refused([](GeometricConfig& c) { c.step_second_radius = std::nan(""); });
+    refused([](GeometricConfig& c) { c.step_critical_cells = 0; });
+    refused([](GeometricConfig& c) { c.min_valid_fraction = 0; });
+    compute_geometric_traversability(map, config());  // a flat map: cost 0 inside
+    EXPECT_FLOAT_EQ(map.at("geometric_cost", {10, 10}), 0.0f);
+}
