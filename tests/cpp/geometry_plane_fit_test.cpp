@@ -113,7 +113,7 @@ TEST(PlaneFit, CollinearCellsGiveNoFit) {
     ASSERT_TRUE(f.valid);
     EXPECT_NEAR(f.gradient_x, 1.0, 1e-12);  // 0.1 m per cell over 0.1 m cells
     EXPECT_NEAR(f.gradient_y, 0.0, 1e-12);
-    EXPECT_NEAR(f.slope, M_PI / 4, 1e-12);
+    EXPECT_NEAR(f.slope, M_PI / 4, 1e-6);  // float atan
 }
 
 TEST(PlaneFit, FarFromTheOriginAndHighAboveSeaLevelGivesTheSameSlope) {

@@ -13,17 +13,15 @@ namespace {
 
 constexpr float kLowest = -std::numeric_limits<float>::infinity();
 
-// Maximum over [i - half, i + half] of a line of n values (already free of NaN: unknown = -inf).
-// `padded` holds the line with `half` sentinels on each side, rounded up to whole blocks.
-void max_line(const float* in, int n, int half, float* out, std::vector<float>& padded, std::vector<float>& prefix,
-              std::vector<float>& suffix) {
+// Maximum over [i - half, i + half] of a line whose n values sit in padded[half .. half + n) with
+// sentinels (-inf) around them, padded to whole blocks of w = 2 half + 1.
+void max_line(const float* padded, int n, int half, float* out, float* prefix, float* suffix) {
     const int w = 2 * half + 1;
-    const int blocks = (n + 2 * half + w - 1) / w;
-    const int m = blocks * w;
-    padded.assign(static_cast<std::size_t>(m), kLowest);
-    std::copy(in, in + n, padded.begin() + half);
-    prefix.resize(static_cast<std::size_t>(m));
-    suffix.resize(static_cast<std::size_t>(m));
+    if (half == 1) {  // a 3-wide window: two comparisons beat the block scheme's three
+        for (int i = 0; i < n; ++i) out[i] = std::max(std::max(padded[i], padded[i + 1]), padded[i + 2]);
+        return;
+    }
+    const int m = ((n + 2 * half + w - 1) / w) * w;
     for (int start = 0; start < m; start += w) {
         prefix[start] = padded[start];
         for (int k = start + 1; k < start + w; ++k) prefix[k] = std::max(prefix[k - 1], padded[k]);
@@ -34,41 +32,54 @@ void max_line(const float* in, int n, int half, float* out, std::vector<float>& 
     for (int i = 0; i < n; ++i) out[i] = std::max(suffix[i], prefix[i + w - 1]);
 }
 
-// Same along columns, processing whole rows so that every access is contiguous.
+// The same along columns, on whole rows at a time so that every access is contiguous.
 void max_columns(const LayerMatrix& in, int half, LayerMatrix& out) {
     const int rows = static_cast<int>(in.rows());
     const int cols = static_cast<int>(in.cols());
+    out.resize(rows, cols);
+    auto row_of = [&](const LayerMatrix& m, int r) { return m.data() + static_cast<std::size_t>(r) * cols; };
+    if (half == 0) {
+        out = in;
+        return;
+    }
+    if (half == 1) {
+        for (int r = 0; r < rows; ++r) {
+            const float* here = row_of(in, r);
+            const float* above = r > 0 ? row_of(in, r - 1) : here;  // a repeated row changes no maximum
+            const float* below = r + 1 < rows ? row_of(in, r + 1) : here;
+            float* dst = out.data() + static_cast<std::size_t>(r) * cols;
+            for (int c = 0; c < cols; ++c) dst[c] = std::max(std::max(above[c], here[c]), below[c]);
+        }
+        return;
+    }
     const int w = 2 * half + 1;
-    const int blocks = (rows + 2 * half + w - 1) / w;
-    const int m = blocks * w;
-    auto source_row = [&](int k) -> const float* {  // padded row k, nullptr for a sentinel row
-        const int r = k - half;
-        return (r >= 0 && r < rows) ? in.data() + static_cast<std::size_t>(r) * cols : nullptr;
-    };
+    const int m = ((rows + 2 * half + w - 1) / w) * w;
     LayerMatrix prefix(m, cols);
     LayerMatrix suffix(m, cols);
+    auto fill_row = [&](LayerMatrix& dst, int k) {  // padded row k: a copy of row k - half, or -inf
+        float* d = dst.data() + static_cast<std::size_t>(k) * cols;
+        const int r = k - half;
+        if (r >= 0 && r < rows) std::copy(row_of(in, r), row_of(in, r) + cols, d);
+        else std::fill(d, d + cols, kLowest);
+        return d;
+    };
     for (int start = 0; start < m; start += w) {
         for (int k = start; k < start + w; ++k) {
-            const float* src = source_row(k);
-            float* dst = prefix.data() + static_cast<std::size_t>(k) * cols;
-            for (int c = 0; c < cols; ++c) dst[c] = src ? src[c] : kLowest;
+            float* d = fill_row(prefix, k);
             if (k == start) continue;
-            const float* before = dst - cols;
-            for (int c = 0; c < cols; ++c) dst[c] = std::max(before[c], dst[c]);
+            const float* before = d - cols;
+            for (int c = 0; c < cols; ++c) d[c] = std::max(before[c], d[c]);
         }
         for (int k = start + w - 1; k >= start; --k) {
-            const float* src = source_row(k);
-            float* dst = suffix.data() + static_cast<std::size_t>(k) * cols;
-            for (int c = 0; c < cols; ++c) dst[c] = src ? src[c] : kLowest;
+            float* d = fill_row(suffix, k);
             if (k == start + w - 1) continue;
-            const float* after = dst + cols;
-            for (int c = 0; c < cols; ++c) dst[c] = std::max(after[c], dst[c]);
+            const float* after = d + cols;
+            for (int c = 0; c < cols; ++c) d[c] = std::max(after[c], d[c]);
         }
     }
-    out.resize(rows, cols);
     for (int r = 0; r < rows; ++r) {
-        const float* s = suffix.data() + static_cast<std::size_t>(r) * cols;
-        const float* p = prefix.data() + static_cast<std::size_t>(r + w - 1) * cols;
+        const float* s = row_of(suffix, r);
+        const float* p = row_of(prefix, r + w - 1);
         float* dst = out.data() + static_cast<std::size_t>(r) * cols;
         for (int c = 0; c < cols; ++c) dst[c] = std::max(s[c], p[c]);
     }
@@ -78,14 +89,16 @@ void sliding_extremum(const LayerMatrix& in, int half, LayerMatrix& out, float s
     if (half < 0) throw std::invalid_argument("sliding window half-width must be >= 0, got " + std::to_string(half));
     const int rows = static_cast<int>(in.rows());
     const int cols = static_cast<int>(in.cols());
+    const int w = 2 * half + 1;
+    const int m = ((cols + 2 * half + w - 1) / w) * w;
     LayerMatrix along_rows(rows, cols);
-    std::vector<float> line(static_cast<std::size_t>(cols));
-    std::vector<float> padded, prefix, suffix;
+    std::vector<float> padded(static_cast<std::size_t>(m), kLowest), prefix(padded.size()), suffix(padded.size());
     for (int r = 0; r < rows; ++r) {
         const float* src = in.data() + static_cast<std::size_t>(r) * cols;
+        float* line = padded.data() + half;  // the sentinels around it stay -inf
         for (int c = 0; c < cols; ++c) line[c] = std::isfinite(src[c]) ? sign * src[c] : kLowest;
-        max_line(line.data(), cols, half, along_rows.data() + static_cast<std::size_t>(r) * cols, padded, prefix,
-                 suffix);
+        max_line(padded.data(), cols, half, along_rows.data() + static_cast<std::size_t>(r) * cols, prefix.data(),
+                 suffix.data());
     }
     max_columns(along_rows, half, out);
     const float nan = std::numeric_limits<float>::quiet_NaN();

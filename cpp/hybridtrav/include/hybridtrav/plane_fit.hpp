@@ -1,19 +1,21 @@
 #pragma once
 // Least-squares planes z = a x + b y + c fitted to the cell centres in a window around every cell,
-// in O(1) per cell whatever the window, from summed-area tables of the fit's moments.
+// in O(1) per cell whatever the window.
 //
-// The ten moments (sums of 1, x, y, z, xx, xy, yy, xz, yz, zz over the valid cells) are summed in
-// double precision with x, y in whole cells relative to the map centre (exact integers) and z
-// relative to the mean valid elevation, which keeps the sums small; each window's moments are then
-// shifted to the window's own centre before the fit. Slope is the angle between the fitted plane's
-// normal and +z; roughness is the standard deviation of the perpendicular distances of the cell
-// centres to the plane (residual sum of squares over n - 3 degrees of freedom).
+// The fit needs ten window sums (of 1, x, y, z, xx, xy, yy, xz, yz, zz over the valid cells). They
+// are box sums, computed like a summed-area table but one row band at a time: running sums down
+// each column (the row entering the window is added, the row leaving it removed), then a prefix
+// sum along the row, whose differences give every window. All in double, with x, y in whole cells
+// relative to the map centre (exact integers) and z relative to the mean valid elevation; the fit
+// uses central moments, which do not depend on where x, y start. Slope is the angle between the
+// fitted plane's normal and +z; roughness is the standard deviation of the perpendicular distances
+// of the cell centres to the plane (residual sum of squares over n - 3 degrees of freedom).
 //
-// The window is a square (summed-area tables give boxes): for a fit "radius" r it is the odd
-// square whose area is closest to the disc's, pi r^2 (see `window_half_width`). A cell gets a fit
-// when its own elevation is valid, at least `min_valid_fraction` of the full (2h+1)^2 window is
-// valid (cells beyond the map edge count as unknown), at least 3 cells are valid and they are not
-// collinear; otherwise slope and roughness are NaN.
+// The window is a square (box sums give squares): for a fit "radius" r it is the odd square whose
+// area is closest to the disc's, pi r^2 (see `window_half_width`). A cell gets a fit when its own
+// elevation is valid, at least `min_valid_fraction` of the full (2h+1)^2 window is valid (cells
+// beyond the map edge count as unknown), at least 3 cells are valid and they are not collinear;
+// otherwise slope and roughness are NaN.
 
 #include "hybridtrav/grid_map.hpp"
 
@@ -28,8 +30,6 @@ struct PlaneMoments {
     PlaneMoments operator-(const PlaneMoments& o) const;
     /// The moments of one point.
     static PlaneMoments of_point(double x, double y, double z);
-    /// The same points with coordinates relative to (x0, y0).
-    PlaneMoments shifted(double x0, double y0) const;
 };
 
 /// Result of one fit; `valid` is false for fewer than 3 points or collinear points.
