@@ -5,5 +5,6 @@
 namespace hybridtrav::bindings {
 
 void bind_grid_map(pybind11::module_& m);
+void bind_geometry(pybind11::module_& m);
 
 }  // namespace hybridtrav::bindings

@@ -5,4 +5,5 @@
 PYBIND11_MODULE(_core, m) {
     m.doc() = "hybridtrav compiled core (C++): grid maps, elevation mapping, geometry, projection";
     hybridtrav::bindings::bind_grid_map(m);
+    hybridtrav::bindings::bind_geometry(m);
 }

@@ -16,6 +16,14 @@ __version__ = "0.1.0"
 _LAZY_EXPORTS: dict[str, str] = {
     "GridMap": "hybridtrav._core",
     "rectangle_footprint": "hybridtrav._core",
+    "GeometricTraversability": "hybridtrav.geometric_traversability",
+    "GeometricTraversabilityConfig": "hybridtrav.geometric_traversability",
+    "RobotPreset": "hybridtrav.geometric_traversability",
+    "load_robot_preset": "hybridtrav.geometric_traversability",
+    "BelloneTraversability": "hybridtrav.bellone_traversability",
+    "cost_from_traversability": "hybridtrav.bellone_traversability",
+    "unevenness_point_descriptor": "hybridtrav.bellone_traversability",
+    "FootprintChecker": "hybridtrav.footprint_check",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]
