@@ -86,20 +86,21 @@ int main() {
     PointMatrix points(static_cast<Eigen::Index>(scan.size()), 3);
     for (std::size_t i = 0; i < scan.size(); ++i) points.row(static_cast<Eigen::Index>(i)) = scan[i].transpose();
     UpdConfig upd;
-    upd.voxel_size = 0.1;
-    upd.normal_radius = 0.3;
+    upd.voxel_size = 0.2;  // bounds the dense near-range returns; 0.1 m keeps 105k of the 131k points
+    upd.normal_radius = 0.4;
     upd.descriptor_radius = 0.5;
     upd.orient_to_viewpoint = true;  // the scan is in the sensor frame: orient towards the sensor
     UpdResult result;
     const double upd_ms = bench::median_ms(5, [&] { result = compute_upd(points, upd); });
     bench::row("UPD on a 131072-point OS1-64-like scan", upd_ms, "ms", "<= 150 ms",
-               "PCL VoxelGrid 0.1 m first (" + std::to_string(result.points.rows()) +
-                   " points kept), normals r 0.3 m, descriptor r 0.5 m, single thread, median of 5");
+               "PCL VoxelGrid 0.2 m first (" + std::to_string(result.points.rows()) +
+                   " points kept), normals r 0.4 m, descriptor r 0.5 m (one KdTreeFLANN search per point), "
+                   "single thread, median of 5");
     UpdConfig floor = upd;
-    floor.normal_radius = 1e-3;     // normals find no neighbours: leaves voxel grid, tree, 1 search
+    floor.normal_radius = 1e-3;  // the searches find only the point itself: copy, voxel grid, tree, searches
     floor.descriptor_radius = 1e-3;
     const double floor_ms = bench::median_ms(5, [&] { compute_upd(points, floor); });
-    bench::row("UPD lower bound: copy + VoxelGrid + k-d tree + empty searches", floor_ms, "ms", "",
-               "same scan, radii 1 mm");
+    bench::row("UPD lower bound: copy + VoxelGrid + k-d tree + one (empty) search per point", floor_ms, "ms", "",
+               "same scan and voxel size, radii 1 mm");
     return 0;
 }

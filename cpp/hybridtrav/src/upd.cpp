@@ -4,10 +4,11 @@
 #include <pcl/common/common.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/search/kdtree.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -73,43 +74,65 @@ UpdResult compute_upd(const Eigen::Ref<const PointMatrix>& points, const UpdConf
     const auto cloud = downsample(to_cloud(points), config.voxel_size);
     const std::size_t n = cloud->size();
 
-    auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-    tree->setInputCloud(cloud);
-    pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;  // single-threaded on purpose
-    estimation.setInputCloud(cloud);
-    estimation.setSearchMethod(tree);
-    estimation.setRadiusSearch(config.normal_radius);
-    const Eigen::Vector3f viewpoint = config.orient_to_viewpoint ? config.viewpoint : Eigen::Vector3f::Zero();
-    estimation.setViewPoint(viewpoint.x(), viewpoint.y(), viewpoint.z());
-    pcl::PointCloud<pcl::Normal> normals;
-    estimation.compute(normals);
+    // One radius search per point, at the larger of the two radii, serves both the normals and
+    // the descriptor (each keeps the neighbours within its own radius). Unsorted results: the
+    // sums do not depend on the order, and sorting costs a third of the search.
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
+    tree.setInputCloud(cloud);
+    const double search_radius = std::max(config.normal_radius, config.descriptor_radius);
+    const float normal_r2 = static_cast<float>(config.normal_radius * config.normal_radius);
+    const float descriptor_r2 = static_cast<float>(config.descriptor_radius * config.descriptor_radius);
+    std::vector<std::size_t> offsets(n + 1, 0);
+    std::vector<int> neighbours;
+    std::vector<float> squared;
+    neighbours.reserve(n * 16);
+    squared.reserve(n * 16);
+    std::vector<int> indices, near;
+    std::vector<float> distances;
 
     UpdResult result;
     result.points.resize(static_cast<Eigen::Index>(n), 3);
     result.normals.resize(static_cast<Eigen::Index>(n), 3);
+    const Eigen::Vector4f viewpoint(config.viewpoint.x(), config.viewpoint.y(), config.viewpoint.z(), 0.0f);
     for (std::size_t i = 0; i < n; ++i) {
+        const pcl::PointXYZ& p = (*cloud)[i];
+        tree.radiusSearch(p, search_radius, indices, distances);
+        near.clear();
+        for (std::size_t j = 0; j < indices.size(); ++j) {
+            if (distances[j] <= normal_r2) near.push_back(indices[j]);
+            neighbours.push_back(indices[j]);
+            squared.push_back(distances[j]);
+        }
+        offsets[i + 1] = neighbours.size();
+        // PCL's normal estimation for one point (what pcl::NormalEstimation runs per point):
+        // PCA of the neighbours' covariance; NaN with fewer than 3 neighbours.
+        Eigen::Vector4f plane;
+        float curvature = 0;
+        Eigen::Vector3f normal = Eigen::Vector3f::Constant(kNaN);
+        if (near.size() >= 3 && pcl::computePointNormal(*cloud, near, plane, curvature)) {
+            // Summing normals only means something when they share one orientation.
+            if (config.orient_to_viewpoint) {
+                pcl::flipNormalTowardsViewpoint(p, viewpoint.x(), viewpoint.y(), viewpoint.z(), plane);
+            } else if (plane.z() < 0) {
+                plane = -plane;  // towards +z
+            }
+            normal = plane.head<3>();
+        }
         const auto row = static_cast<Eigen::Index>(i);
-        result.points.row(row) << (*cloud)[i].x, (*cloud)[i].y, (*cloud)[i].z;
-        Eigen::Vector3f normal((normals)[i].normal_x, (normals)[i].normal_y, (normals)[i].normal_z);
-        // Summing normals only means something when they share one orientation: flip to +z
-        // (PCL has already flipped towards the viewpoint in the other mode).
-        if (!config.orient_to_viewpoint && normal.z() < 0) normal = -normal;
+        result.points.row(row) << p.x, p.y, p.z;
         result.normals.row(row) = normal.transpose();
     }
 
     result.zeta.resize(static_cast<Eigen::Index>(n));
     result.theta.resize(static_cast<Eigen::Index>(n));
     result.neighbours.resize(static_cast<Eigen::Index>(n));
-    // The same tree (pcl::search::KdTree wraps KdTreeFLANN) serves the descriptor's radius search.
-    std::vector<int> indices;
-    std::vector<float> squared_distances;
     for (std::size_t i = 0; i < n; ++i) {
-        tree->radiusSearch((*cloud)[i], config.descriptor_radius, indices, squared_distances);
         Eigen::Vector3f sum = Eigen::Vector3f::Zero();
         int k = 0;
-        for (const int j : indices) {
-            const Eigen::Vector3f normal = result.normals.row(j).transpose();
-            if (!normal.allFinite()) continue;
+        for (std::size_t j = offsets[i]; j < offsets[i + 1]; ++j) {
+            if (squared[j] > descriptor_r2) continue;
+            const Eigen::Vector3f normal = result.normals.row(neighbours[j]).transpose();
+            if (!normal.allFinite()) continue;  // too few points for a plane there
             sum += normal;
             ++k;
         }

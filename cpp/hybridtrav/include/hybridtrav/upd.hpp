@@ -2,15 +2,17 @@
 // Unevenness point descriptor (UPD; Bellone's chapter, eqs. 15-17) on a raw point cloud.
 //
 // For every query point p: its neighbours P within the descriptor radius d_m, their unit surface
-// normals n_i (PCL normal estimation, PCA over the normal radius, oriented consistently: towards
-// +z, or towards a viewpoint such as the sensor), r = sum n_i, zeta = |r| / k (k = neighbours with
+// normals n_i (PCL's normal estimation: pcl::computePointNormal, the per-point PCA routine of
+// pcl::NormalEstimation, over the neighbours within the normal radius; oriented consistently:
+// towards +z, or towards a viewpoint such as the sensor), r = sum n_i, zeta = |r| / k (k = neighbours with
 // a valid normal; 1 = all normals parallel = perfectly even, smaller = uneven) and the mean
 // inclination theta = acos(r_z / |r|). `rasterize_upd` writes per-cell means into the map layers
 // `upd_zeta`, `upd_theta` and the cost `upd_cost` (see bellone_traversability.hpp for T = zeta).
 //
+// One pcl::KdTreeFLANN radius search per point, at the larger radius, serves both neighbourhoods.
 // A voxel-grid downsampling (PCL VoxelGrid, centroid per voxel) may run first: it bounds the cost
 // of the radius searches on dense near-range LIDAR returns; descriptors are then computed for the
-// downsampled points. PCL stays inside the library: this header uses Eigen only.
+// downsampled points. Single-threaded. PCL stays inside the library: this header uses Eigen only.
 
 #include <Eigen/Core>
 
