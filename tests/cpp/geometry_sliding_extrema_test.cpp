@@ -31,9 +31,10 @@ TEST(SlidingExtrema, MatchesBruteForceWithHolesAndHugeWindows) {
     LayerMatrix in(13, 17);
     for (int i = 0; i < in.size(); ++i) in.data()[i] = (i % 7 == 3) ? std::numeric_limits<float>::quiet_NaN() : value(rng);
     for (int half : {0, 1, 2, 5, 20}) {
-        LayerMatrix high, low;
+        LayerMatrix high, low, range;
         hybridtrav::sliding_max(in, half, high);
         hybridtrav::sliding_min(in, half, low);
+        hybridtrav::sliding_range(in, half, range);
         for (int r = 0; r < in.rows(); ++r) {
             for (int c = 0; c < in.cols(); ++c) {
                 const float bh = brute(in, r, c, half, true);
@@ -41,9 +42,11 @@ TEST(SlidingExtrema, MatchesBruteForceWithHolesAndHugeWindows) {
                 if (std::isnan(bh)) {
                     EXPECT_TRUE(std::isnan(high(r, c)));
                     EXPECT_TRUE(std::isnan(low(r, c)));
+                    EXPECT_TRUE(std::isnan(range(r, c)));
                 } else {
                     EXPECT_EQ(high(r, c), bh) << half << " " << r << " " << c;
                     EXPECT_EQ(low(r, c), bl) << half << " " << r << " " << c;
+                    EXPECT_EQ(range(r, c), bh - bl) << half << " " << r << " " << c;
                 }
             }
         }

@@ -88,31 +88,31 @@ namespace {
 
 constexpr int kChannels = 10;  // n, x, y, z, xx, xy, yy, xz, yz, zz
 
-// Add (sign = +1) or remove (-1) the moments of row `r` to the per-column running sums. Layout:
-// kChannels doubles per column, `pad` zero columns on each side so that box sums need no
-// clipping. Branch-free: an unknown cell adds zeros.
-void accumulate_row(const LayerMatrix& elevation, int r, double sign, int row_mid, int col_mid, double z_ref,
-                    int pad, std::vector<double>& column_sums) {
+// Per-column running sums carry only what varies down a column: n, y, yy, z, yz, zz. The other
+// four window sums follow from them because x is the same for every cell of a column
+// (sum x = x n, sum xx = x^2 n, sum xy = x sum y, sum xz = x sum z); they are formed in the
+// row pass. Layout: kColumnChannels doubles per column, `pad` zero columns on each side so that box
+// sums need no clipping.
+constexpr int kColumnChannels = 6;
+
+// Add (sign = +1) or remove (-1) row `r`. Branch-free: an unknown cell adds zeros.
+void accumulate_row(const LayerMatrix& elevation, int r, double sign, int row_mid, double z_ref, int pad,
+                    std::vector<double>& column_sums) {
     const int cols = static_cast<int>(elevation.cols());
-    double* s = column_sums.data() + static_cast<std::size_t>(pad) * kChannels;
+    double* s = column_sums.data() + static_cast<std::size_t>(pad) * kColumnChannels;
     const float* row = elevation.data() + static_cast<std::size_t>(r) * cols;
     const double y = r - row_mid;
-    for (int c = 0; c < cols; ++c, s += kChannels) {
+    for (int c = 0; c < cols; ++c, s += kColumnChannels) {
         const bool known = std::isfinite(row[c]);
         const double w = known ? sign : 0.0;
-        const double x = c - col_mid;
         const double z = known ? row[c] - z_ref : 0.0;
-        const double wx = w * x, wy = w * y, wz = w * z;
+        const double wy = w * y, wz = w * z;
         s[0] += w;
-        s[1] += wx;
-        s[2] += wy;
+        s[1] += wy;
+        s[2] += wy * y;
         s[3] += wz;
-        s[4] += wx * x;
-        s[5] += wx * y;
-        s[6] += wy * y;
-        s[7] += wx * z;
-        s[8] += wy * z;
-        s[9] += wz * z;
+        s[4] += wy * z;
+        s[5] += wz * z;
     }
 }
 
@@ -143,21 +143,22 @@ void fit_local_planes(const LayerMatrix& elevation, double cell_size, int half, 
     roughness.setConstant(rows, cols, nan);
     const int pad = half + 1;
     const std::size_t padded = static_cast<std::size_t>(cols) + 2 * pad;
-    std::vector<double> column_sums(kChannels * padded, 0.0);
+    std::vector<double> column_sums(kColumnChannels * padded, 0.0);
     std::vector<double> prefix(kChannels * (padded + 1));
-    auto add = [&](int row, double sign) {
-        accumulate_row(elevation, row, sign, row_mid, col_mid, z_ref, pad, column_sums);
-    };
+    auto add = [&](int row, double sign) { accumulate_row(elevation, row, sign, row_mid, z_ref, pad, column_sums); };
     for (int r = 0; r < std::min(half, rows); ++r) add(r, 1.0);
     for (int r = 0; r < rows; ++r) {
         if (r + half < rows) add(r + half, 1.0);
         if (r - half - 1 >= 0) add(r - half - 1, -1.0);
-        // Prefix sums along the row, the ten channels side by side (independent add chains).
+        // Prefix sums along the row of the ten window channels (independent add chains).
         for (int k = 0; k < kChannels; ++k) prefix[k] = 0.0;
         for (std::size_t i = 0; i < padded; ++i) {
-            const double* in = column_sums.data() + i * kChannels;
+            const double* in = column_sums.data() + i * kColumnChannels;
+            const double x = static_cast<double>(i) - pad - col_mid;
+            const double column[kChannels] = {in[0], x * in[0], in[1], in[3], x * x * in[0],
+                                              x * in[1], in[2], x * in[3], in[4], in[5]};
             double* out = prefix.data() + (i + 1) * kChannels;
-            for (int k = 0; k < kChannels; ++k) out[k] = out[k - kChannels] + in[k];
+            for (int k = 0; k < kChannels; ++k) out[k] = out[k - kChannels] + column[k];
         }
         for (int c = 0; c < cols; ++c) {
             if (!std::isfinite(elevation(r, c))) continue;

@@ -85,21 +85,31 @@ void max_columns(const LayerMatrix& in, int half, LayerMatrix& out) {
     }
 }
 
-void sliding_extremum(const LayerMatrix& in, int half, LayerMatrix& out, float sign) {
-    if (half < 0) throw std::invalid_argument("sliding window half-width must be >= 0, got " + std::to_string(half));
+// Row pass of the sliding maximum of sign * in (non-finite values become -inf).
+void max_rows(const LayerMatrix& in, int half, float sign, LayerMatrix& out) {
     const int rows = static_cast<int>(in.rows());
     const int cols = static_cast<int>(in.cols());
     const int w = 2 * half + 1;
     const int m = ((cols + 2 * half + w - 1) / w) * w;
-    LayerMatrix along_rows(rows, cols);
+    out.resize(rows, cols);
     std::vector<float> padded(static_cast<std::size_t>(m), kLowest), prefix(padded.size()), suffix(padded.size());
     for (int r = 0; r < rows; ++r) {
         const float* src = in.data() + static_cast<std::size_t>(r) * cols;
         float* line = padded.data() + half;  // the sentinels around it stay -inf
         for (int c = 0; c < cols; ++c) line[c] = std::isfinite(src[c]) ? sign * src[c] : kLowest;
-        max_line(padded.data(), cols, half, along_rows.data() + static_cast<std::size_t>(r) * cols, prefix.data(),
+        max_line(padded.data(), cols, half, out.data() + static_cast<std::size_t>(r) * cols, prefix.data(),
                  suffix.data());
     }
+}
+
+void check_half(int half) {
+    if (half < 0) throw std::invalid_argument("sliding window half-width must be >= 0, got " + std::to_string(half));
+}
+
+void sliding_extremum(const LayerMatrix& in, int half, LayerMatrix& out, float sign) {
+    check_half(half);
+    LayerMatrix along_rows;
+    max_rows(in, half, sign, along_rows);
     max_columns(along_rows, half, out);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (Eigen::Index i = 0; i < out.size(); ++i) {
@@ -113,5 +123,20 @@ void sliding_extremum(const LayerMatrix& in, int half, LayerMatrix& out, float s
 void sliding_max(const LayerMatrix& in, int half, LayerMatrix& out) { sliding_extremum(in, half, out, 1.0f); }
 
 void sliding_min(const LayerMatrix& in, int half, LayerMatrix& out) { sliding_extremum(in, half, out, -1.0f); }
+
+void sliding_range(const LayerMatrix& in, int half, LayerMatrix& out) {
+    check_half(half);
+    LayerMatrix high_rows, low_rows, high, low;
+    max_rows(in, half, 1.0f, high_rows);
+    max_rows(in, half, -1.0f, low_rows);  // max of -z = -(min of z)
+    max_columns(high_rows, half, high);
+    max_columns(low_rows, half, low);
+    out.resize(in.rows(), in.cols());
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (Eigen::Index i = 0; i < out.size(); ++i) {
+        const float h = high.data()[i];
+        out.data()[i] = h == kLowest ? nan : h + low.data()[i];
+    }
+}
 
 }  // namespace hybridtrav

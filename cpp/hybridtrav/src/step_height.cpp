@@ -26,12 +26,10 @@ void compute_step_height(const LayerMatrix& elevation, const StepWindows& window
     const int rows = static_cast<int>(elevation.rows());
     const int cols = static_cast<int>(elevation.cols());
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    LayerMatrix high, low;
-    sliding_max(elevation, windows.first_half, high);
-    sliding_min(elevation, windows.first_half, low);
-    LayerMatrix difference(rows, cols);
+    LayerMatrix difference;
+    sliding_range(elevation, windows.first_half, difference);
     for (Eigen::Index i = 0; i < elevation.size(); ++i) {
-        difference.data()[i] = std::isfinite(elevation.data()[i]) ? high.data()[i] - low.data()[i] : nan;
+        if (!std::isfinite(elevation.data()[i])) difference.data()[i] = nan;  // unknown cells stay unknown
     }
     LayerMatrix largest;
     sliding_max(difference, windows.second_half, largest);

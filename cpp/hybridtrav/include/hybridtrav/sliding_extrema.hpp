@@ -21,4 +21,8 @@ void sliding_max(const LayerMatrix& in, int half, LayerMatrix& out);
 /// As `sliding_max`, with the minimum.
 void sliding_min(const LayerMatrix& in, int half, LayerMatrix& out);
 
+/// out = sliding max - sliding min over the finite values (NaN where none), in one pass over the
+/// input: the step filter's first window.
+void sliding_range(const LayerMatrix& in, int half, LayerMatrix& out);
+
 }  // namespace hybridtrav
