@@ -1,7 +1,11 @@
 // Geometric traversability speed: slope + roughness + step + cost on 400 x 400 maps at several
 // radii (radius independence), against a one-pass lower bound; UPD on a 131,072-point scan.
 // Single thread. Rows are JSON for benchmarks/run.py.
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <utility>
+#include <vector>
 #include <limits>
 #include <random>
 #include <string>
@@ -13,6 +17,21 @@
 using namespace hybridtrav;
 
 namespace {
+
+// Median and minimum wall time (ms) of `repeats` calls after a warm-up. The minimum is the run least
+// disturbed by other processes on a shared machine; the median is the figure compared to targets.
+template <typename F>
+std::pair<double, double> median_and_min_ms(int repeats, F&& f) {
+    f();
+    std::vector<double> times;
+    for (int i = 0; i < repeats; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        f();
+        times.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+    std::sort(times.begin(), times.end());
+    return {times[times.size() / 2], times.front()};
+}
 
 // Rolling terrain with 2 cm noise, a few boulders and 5 % unknown cells.
 GridMap terrain(double resolution) {
@@ -52,11 +71,15 @@ double lower_bound_ms(GridMap& map) {
     });
 }
 
+double best_geometry_ms = 1e30;  // smallest single run over all geometry timings
+
 double geometry_ms(GridMap& map, double radius) {
     GeometricConfig config;
     config.plane_fit_radius = radius;
     config.step_second_radius = radius;  // both windows grow with the radius
-    return bench::median_ms(20, [&] { compute_geometric_traversability(map, config); });
+    const auto [median, best] = median_and_min_ms(30, [&] { compute_geometric_traversability(map, config); });
+    best_geometry_ms = std::min(best_geometry_ms, best);
+    return median;
 }
 
 }  // namespace
@@ -67,12 +90,15 @@ int main() {
     bench::row("lower bound: read elevation, write 4 layers, 400 x 400", lb, "ms", "",
                "one pass over every cell; same run");
     const double r03 = geometry_ms(coarse, 0.3);
+    const double r03_best = best_geometry_ms;
     const double r10 = geometry_ms(coarse, 1.0);
     bench::row("slope+roughness+step+cost 400 x 400 at 0.1 m, radius 0.3 m", r03, "ms", "<= 10 ms",
-               "plane fit 5 x 5, step windows 3 x 3 then 5 x 5; single thread, median of 20");
+               "plane fit 5 x 5, step windows 3 x 3 then 5 x 5; single thread, median of 30");
     bench::row("slope+roughness+step+cost 400 x 400 at 0.1 m, radius 1.0 m", r10, "ms", "<= 1.5 x radius 0.3",
                "plane fit 17 x 17, step second window 17 x 17");
     bench::row("radius 1.0 / radius 0.3 time ratio (0.1 m map)", r10 / r03, "x", "<= 1.5", "");
+    bench::row("slope+roughness+step+cost 400 x 400 at 0.1 m, radius 0.3 m, fastest run", r03_best, "ms", "",
+               "minimum of 30 runs: least disturbed by other processes on the shared machine");
     GridMap fine = terrain(0.05);
     const double f02 = geometry_ms(fine, 0.2);
     const double f10 = geometry_ms(fine, 1.0);
@@ -91,15 +117,16 @@ int main() {
     upd.descriptor_radius = 0.5;
     upd.orient_to_viewpoint = true;  // the scan is in the sensor frame: orient towards the sensor
     UpdResult result;
-    const double upd_ms = bench::median_ms(5, [&] { result = compute_upd(points, upd); });
+    const auto [upd_ms, upd_best] = median_and_min_ms(7, [&] { result = compute_upd(points, upd); });
     bench::row("UPD on a 131072-point OS1-64-like scan", upd_ms, "ms", "<= 150 ms",
                "PCL VoxelGrid 0.2 m first (" + std::to_string(result.points.rows()) +
                    " points kept), normals r 0.4 m, descriptor r 0.5 m (one KdTreeFLANN search per point), "
-                   "single thread, median of 5");
+                   "single thread, median of 7");
+    bench::row("UPD on a 131072-point scan, fastest run", upd_best, "ms", "", "minimum of 7 runs");
     UpdConfig floor = upd;
     floor.normal_radius = 1e-3;  // the searches find only the point itself: copy, voxel grid, tree, searches
     floor.descriptor_radius = 1e-3;
-    const double floor_ms = bench::median_ms(5, [&] { compute_upd(points, floor); });
+    const double floor_ms = median_and_min_ms(7, [&] { compute_upd(points, floor); }).first;
     bench::row("UPD lower bound: copy + VoxelGrid + k-d tree + one (empty) search per point", floor_ms, "ms", "",
                "same scan and voxel size, radii 1 mm");
     return 0;

@@ -1,10 +1,12 @@
-// UPD with PCL normals and KdTreeFLANN radius search (see upd.hpp).
+// UPD with PCL normals and FLANN k-d tree radius search (see upd.hpp).
 #include "hybridtrav/upd.hpp"
 
+#include <flann/algorithms/dist.h>
+#include <flann/algorithms/kdtree_single_index.h>
+#include <flann/util/result_set.h>
 #include <pcl/common/common.h>
 #include <pcl/features/normal_3d.h>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
@@ -75,11 +77,25 @@ UpdResult compute_upd(const Eigen::Ref<const PointMatrix>& points, const UpdConf
     const std::size_t n = cloud->size();
 
     // One radius search per point, at the larger of the two radii, serves both the normals and
-    // the descriptor (each keeps the neighbours within its own radius). Unsorted results: the
-    // sums do not depend on the order, and sorting costs a third of the search.
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
-    tree.setInputCloud(cloud);
+    // the descriptor (each keeps the neighbours within its own radius). The k-d tree is FLANN's
+    // single-index tree with PCL KdTreeFLANN's leaf size, queried directly with one reused
+    // result set: pcl::KdTreeFLANN::radiusSearch allocates five vectors and opens an OpenMP
+    // region per query, which cost more than the search itself here. Unsorted results: the sums
+    // do not depend on the order.
+    std::vector<float> xyz(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        xyz[3 * i] = (*cloud)[i].x;
+        xyz[3 * i + 1] = (*cloud)[i].y;
+        xyz[3 * i + 2] = (*cloud)[i].z;
+    }
+    const flann::Matrix<float> data(xyz.data(), n, 3);
+    flann::KDTreeSingleIndex<flann::L2_Simple<float>> tree(data, flann::KDTreeSingleIndexParams(15));
+    tree.buildIndex();
+    flann::SearchParams search_params;
+    search_params.sorted = false;
     const double search_radius = std::max(config.normal_radius, config.descriptor_radius);
+    flann::RadiusResultSet<float> found(static_cast<float>(search_radius * search_radius));  // squared, as L2_Simple
+    std::vector<std::size_t> found_indices;
     const float normal_r2 = static_cast<float>(config.normal_radius * config.normal_radius);
     const float descriptor_r2 = static_cast<float>(config.descriptor_radius * config.descriptor_radius);
     std::vector<std::size_t> offsets(n + 1, 0);
@@ -87,7 +103,7 @@ UpdResult compute_upd(const Eigen::Ref<const PointMatrix>& points, const UpdConf
     std::vector<float> squared;
     neighbours.reserve(n * 16);
     squared.reserve(n * 16);
-    std::vector<int> indices, near;
+    std::vector<int> near;
     std::vector<float> distances;
 
     UpdResult result;
@@ -96,11 +112,17 @@ UpdResult compute_upd(const Eigen::Ref<const PointMatrix>& points, const UpdConf
     const Eigen::Vector4f viewpoint(config.viewpoint.x(), config.viewpoint.y(), config.viewpoint.z(), 0.0f);
     for (std::size_t i = 0; i < n; ++i) {
         const pcl::PointXYZ& p = (*cloud)[i];
-        tree.radiusSearch(p, search_radius, indices, distances);
+        found.clear();
+        tree.findNeighbors(found, &xyz[3 * i], search_params);
+        const std::size_t count = found.size();
+        found_indices.resize(count);
+        distances.resize(count);
+        if (count > 0) found.copy(found_indices.data(), distances.data(), count, false);
         near.clear();
-        for (std::size_t j = 0; j < indices.size(); ++j) {
-            if (distances[j] <= normal_r2) near.push_back(indices[j]);
-            neighbours.push_back(indices[j]);
+        for (std::size_t j = 0; j < count; ++j) {
+            const int index = static_cast<int>(found_indices[j]);
+            if (distances[j] <= normal_r2) near.push_back(index);
+            neighbours.push_back(index);
             squared.push_back(distances[j]);
         }
         offsets[i + 1] = neighbours.size();

@@ -9,7 +9,9 @@
 // inclination theta = acos(r_z / |r|). `rasterize_upd` writes per-cell means into the map layers
 // `upd_zeta`, `upd_theta` and the cost `upd_cost` (see bellone_traversability.hpp for T = zeta).
 //
-// One pcl::KdTreeFLANN radius search per point, at the larger radius, serves both neighbourhoods.
+// One radius search per point, at the larger radius, serves both neighbourhoods: FLANN's k-d tree
+// (the one pcl::KdTreeFLANN wraps, same leaf size), queried directly to skip the wrapper's
+// per-query allocations and OpenMP region.
 // A voxel-grid downsampling (PCL VoxelGrid, centroid per voxel) may run first: it bounds the cost
 // of the radius searches on dense near-range LIDAR returns; descriptors are then computed for the
 // downsampled points. Single-threaded. PCL stays inside the library: this header uses Eigen only.
