@@ -86,7 +86,9 @@ class BelloneTraversability:
         core.validate()
         return core
 
-    def compute(self, grid_map: Any, method: BelloneMethod, elevation_layer: str = "elevation") -> Any:
+    def compute(
+        self, grid_map: Any, method: BelloneMethod, elevation_layer: str = "elevation"
+    ) -> Any:
         """Write ``<method>_cost`` (plus ``roughness_index`` in metres for that method).
 
         ``upd`` reads the ``upd_zeta``/``upd_theta`` layers written by ``rasterize_upd``. Raises

@@ -33,7 +33,9 @@ class FootprintChecker:
             settings = settings or footprint.footprint_check
             footprint = footprint.footprint
         if not isinstance(footprint, FootprintConfig):
-            raise TypeError(f"footprint must be a FootprintConfig or RobotPreset, got {type(footprint).__name__}")
+            raise TypeError(
+                f"footprint must be a FootprintConfig or RobotPreset, got {type(footprint).__name__}"
+            )
         self.footprint = footprint
         self.settings = settings or FootprintCheckSettings()
         self._core_footprint = footprint.to_core()
@@ -49,10 +51,14 @@ class FootprintChecker:
         core.validate()
         return core
 
-    def check(self, grid_map: Any, pose: tuple[float, float, float], cost_layer: str = "geometric_cost") -> Any:
+    def check(
+        self, grid_map: Any, pose: tuple[float, float, float], cost_layer: str = "geometric_cost"
+    ) -> Any:
         """``FootprintCheckResult`` (lethal, mean_cost, max_cost, cells, unknown_cells,
         unknown_fraction, reason) of the footprint at ``pose`` = (x, y, yaw) in the map frame.
         Raises KeyError for a missing layer and ValueError for a non-finite pose."""
         from hybridtrav import _core
 
-        return _core.check_footprint(grid_map, cost_layer, tuple(pose), self._core_footprint, self._core_config)
+        return _core.check_footprint(
+            grid_map, cost_layer, tuple(pose), self._core_footprint, self._core_config
+        )

@@ -149,8 +149,8 @@ def robot_preset_names() -> list[str]:
 def load_robot_preset(name_or_path: str | Path) -> RobotPreset:
     """Load a shipped preset by name (e.g. ``"warthog"``) or any preset YAML file by path.
 
-    Raises FileNotFoundError naming the known presets when neither exists, and ValueError
-    (pydantic's ValidationError) naming the bad field when the file is invalid.
+    Raises FileNotFoundError naming the known presets when neither exists, TypeError when the file
+    is not a YAML mapping, and ValueError (pydantic's ValidationError) naming the bad field.
     """
     path = Path(name_or_path)
     if not path.suffix:
@@ -162,7 +162,7 @@ def load_robot_preset(name_or_path: str | Path) -> RobotPreset:
         )
     data = yaml.safe_load(path.read_text())
     if not isinstance(data, dict):
-        raise ValueError(f"robot preset {path} must be a YAML mapping, got {type(data).__name__}")
+        raise TypeError(f"robot preset {path} must be a YAML mapping, got {type(data).__name__}")
     return RobotPreset.model_validate(data)
 
 

@@ -4,10 +4,9 @@ from __future__ import annotations
 
 import math
 
+import hybridtrav
 import numpy as np
 import pytest
-
-import hybridtrav
 from hybridtrav import GeometricTraversability, GeometricTraversabilityConfig, GridMap
 from hybridtrav.geometric_traversability import load_robot_preset, robot_preset_names
 
@@ -22,7 +21,9 @@ def elevation_map(f, size: float = 4.0, resolution: float = 0.1) -> GridMap:
     x0, y0 = grid.position_of(0, 0)
     x = x0 + resolution * np.arange(cols)[None, :]
     y = y0 + resolution * np.arange(rows)[:, None]
-    grid["elevation"] = np.ascontiguousarray(np.broadcast_to(f(x, y), (rows, cols)), dtype=np.float32)
+    grid["elevation"] = np.ascontiguousarray(
+        np.broadcast_to(f(x, y), (rows, cols)), dtype=np.float32
+    )
     return grid
 
 
@@ -30,7 +31,7 @@ def elevation_map(f, size: float = 4.0, resolution: float = 0.1) -> GridMap:
 def test_planes_give_their_slope(degrees):
     g = math.tan(math.radians(degrees))
     grid = elevation_map(lambda x, y: 3.0 + g * (0.6 * x + 0.8 * y))
-    GeometricTraversability(dict(critical_step=5.0, critical_slope=1.5)).compute(grid)
+    GeometricTraversability({"critical_step": 5.0, "critical_slope": 1.5}).compute(grid)
     slope = grid["slope"]
     known = ~np.isnan(slope)
     assert known.sum() > 0.9 * slope.size  # only the corners lack a fit
@@ -40,7 +41,7 @@ def test_planes_give_their_slope(degrees):
 
 def test_a_20cm_step_reads_20cm():
     grid = elevation_map(lambda x, y: np.where(x < 0, 0.0, 0.2) + 0 * y, resolution=0.05)
-    GeometricTraversability(dict(critical_step=0.3)).compute(grid)
+    GeometricTraversability({"critical_step": 0.3}).compute(grid)
     col = grid.index_of(0.0, 0.0)[1]  # first high column
     step = grid["step_height"]
     assert np.all(np.abs(step[:, col - 1 : col + 1] - 0.20) <= 0.01)
@@ -52,8 +53,10 @@ def test_noise_of_known_sigma_gives_roughness_close_to_sigma():
     # median over the interior lies within 3 % of sigma.
     sigma = 0.03
     rng = np.random.default_rng(5)
-    grid = elevation_map(lambda x, y: rng.normal(0.0, sigma, size=(120, 120)) + 0 * x * y, size=6.0, resolution=0.05)
-    GeometricTraversability(dict(plane_fit_radius=1.0, critical_roughness=0.5)).compute(grid)
+    grid = elevation_map(
+        lambda x, y: rng.normal(0.0, sigma, size=(120, 120)) + 0 * x * y, size=6.0, resolution=0.05
+    )
+    GeometricTraversability({"plane_fit_radius": 1.0, "critical_roughness": 0.5}).compute(grid)
     inner = grid["roughness"][17:-17, 17:-17]
     assert abs(np.median(inner) / sigma - 1.0) < 0.03
     assert np.all(np.abs(inner / sigma - 1.0) < 0.10)
@@ -62,7 +65,12 @@ def test_noise_of_known_sigma_gives_roughness_close_to_sigma():
 def test_cost_is_one_exactly_past_a_critical_value_and_below_one_just_under():
     s = math.radians(30.0)
     grid = elevation_map(lambda x, y: math.tan(s) * x + 0 * y)
-    weights = dict(weight_slope=1.0, weight_roughness=0.0, weight_step=0.0, critical_step=5.0)
+    weights = {
+        "weight_slope": 1.0,
+        "weight_roughness": 0.0,
+        "weight_step": 0.0,
+        "critical_step": 5.0,
+    }
     GeometricTraversability(dict(critical_slope=0.99 * s, **weights)).compute(grid)
     assert grid["geometric_cost"][20, 20] == 1.0
     GeometricTraversability(dict(critical_slope=1.01 * s, **weights)).compute(grid)
@@ -78,7 +86,9 @@ def test_unknown_cells_and_map_edges():
     for name in LAYERS:
         assert np.all(np.isnan(grid[name][10:13, 10:13])), name  # unknown stays unknown
     assert not np.isnan(grid["slope"][9, 11])  # beside the hole: 19 of 25 valid
-    assert np.isnan(grid["slope"][0, 0]) and np.isnan(grid["geometric_cost"][0, 0])  # corner: 9 of 25
+    assert np.isnan(grid["slope"][0, 0]) and np.isnan(
+        grid["geometric_cost"][0, 0]
+    )  # corner: 9 of 25
     assert grid["slope"][0, 20] == pytest.approx(math.atan(0.1), abs=1e-5)  # edge: 15 of 25
 
 
@@ -93,16 +103,16 @@ def test_missing_elevation_layer_is_a_key_error():
 @pytest.mark.parametrize(
     "bad",
     [
-        dict(critical_slope=0.0),
-        dict(critical_roughness=-0.1),
-        dict(critical_step=0.0),
-        dict(critical_slope=2.0),
-        dict(plane_fit_radius=0.0),
-        dict(step_first_radius=-0.1),
-        dict(step_second_radius=0.0),
-        dict(weight_slope=0.5, weight_roughness=0.5, weight_step=0.5),
-        dict(min_valid_fraction=0.0),
-        dict(not_a_field=1.0),
+        {"critical_slope": 0.0},
+        {"critical_roughness": -0.1},
+        {"critical_step": 0.0},
+        {"critical_slope": 2.0},
+        {"plane_fit_radius": 0.0},
+        {"step_first_radius": -0.1},
+        {"step_second_radius": 0.0},
+        {"weight_slope": 0.5, "weight_roughness": 0.5, "weight_step": 0.5},
+        {"min_valid_fraction": 0.0},
+        {"not_a_field": 1.0},
     ],
 )
 def test_bad_configs_are_refused(bad):
@@ -138,5 +148,28 @@ def test_bad_preset_files(tmp_path):
     with pytest.raises(ValueError, match="critical_step"):
         load_robot_preset(bad)
     bad.write_text("- 1\n- 2\n")
-    with pytest.raises(ValueError, match="mapping"):
+    with pytest.raises(TypeError, match="mapping"):
         load_robot_preset(bad)
+
+
+def test_far_from_the_origin_and_after_a_move_the_layers_are_the_same():
+    rng = np.random.default_rng(2)
+    heights = (0.2 * rng.standard_normal((40, 40))).astype(np.float32)
+    near = GridMap(length=(4.0, 4.0), resolution=0.1, center=(0.0, 0.0))
+    far = GridMap(length=(4.0, 4.0), resolution=0.1, center=(10000.0, -5000.0))
+    for grid in (near, far):
+        grid.add_layer("elevation")
+        grid["elevation"] = heights
+        GeometricTraversability().compute(grid)
+    for name in LAYERS:
+        np.testing.assert_array_equal(near[name], far[name])
+    # A moved map (circular buffer not in logical order) gives the layers of its logical content.
+    near.move_to(1.0, 0.5)
+    moved = np.array(near["elevation"])
+    GeometricTraversability().compute(near)
+    fresh = GridMap(length=(4.0, 4.0), resolution=0.1, center=near.center)
+    fresh.add_layer("elevation")
+    fresh["elevation"] = moved
+    GeometricTraversability().compute(fresh)
+    for name in LAYERS:
+        np.testing.assert_array_equal(near[name], fresh[name])

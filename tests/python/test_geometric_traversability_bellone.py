@@ -6,9 +6,13 @@ import math
 
 import numpy as np
 import pytest
-
-from hybridtrav import BelloneTraversability, FootprintChecker, GridMap, cost_from_traversability
-from hybridtrav import unevenness_point_descriptor
+from hybridtrav import (
+    BelloneTraversability,
+    FootprintChecker,
+    GridMap,
+    cost_from_traversability,
+    unevenness_point_descriptor,
+)
 from hybridtrav.geometric_traversability import (
     BelloneSettings,
     FootprintCheckSettings,
@@ -18,7 +22,9 @@ from hybridtrav.geometric_traversability import (
 )
 
 
-def flat_map(size: float = 2.1, resolution: float = 0.1, value: float = 0.0, layer: str = "elevation") -> GridMap:
+def flat_map(
+    size: float = 2.1, resolution: float = 0.1, value: float = 0.0, layer: str = "elevation"
+) -> GridMap:
     grid = GridMap(length=(size, size), resolution=resolution, center=(0.0, 0.0))
     grid.add_layer(layer, value)
     return grid
@@ -28,7 +34,9 @@ def surface(f, half: float = 1.0, step: float = 0.05) -> np.ndarray:
     """(N, 3) float32 points on z = f(x, y) over a regular grid."""
     axis = np.arange(-half, half + step / 2, step)
     x, y = np.meshgrid(axis, axis)
-    return np.ascontiguousarray(np.stack([x.ravel(), y.ravel(), f(x, y).ravel()], axis=1), dtype=np.float32)
+    return np.ascontiguousarray(
+        np.stack([x.ravel(), y.ravel(), f(x, y).ravel()], axis=1), dtype=np.float32
+    )
 
 
 def preset(**bellone) -> RobotPreset:
@@ -41,7 +49,9 @@ def preset(**bellone) -> RobotPreset:
 
 
 def test_cost_from_traversability_is_one_minus_t():
-    np.testing.assert_allclose(cost_from_traversability([1.0, 0.25, 0.0, 1.5]), [0.0, 0.75, 1.0, 0.0])
+    np.testing.assert_allclose(
+        cost_from_traversability([1.0, 0.25, 0.0, 1.5]), [0.0, 0.75, 1.0, 0.0]
+    )
     assert np.isnan(cost_from_traversability(np.nan))
 
 
@@ -91,7 +101,10 @@ def test_ramp_is_traversable_under_upd_but_uneven_under_the_roughness_index():
 
 def test_upd_of_a_ridge_is_uneven_and_normals_point_up():
     g = math.tan(math.radians(30))
-    upd = unevenness_point_descriptor(surface(lambda x, y: -g * np.abs(x)), UpdSettings(voxel_size=0.0, normal_radius=0.15, descriptor_radius=0.3))
+    upd = unevenness_point_descriptor(
+        surface(lambda x, y: -g * np.abs(x)),
+        UpdSettings(voxel_size=0.0, normal_radius=0.15, descriptor_radius=0.3),
+    )
     ridge = np.argmin(np.hypot(upd.points[:, 0], upd.points[:, 1]))
     face = np.argmin(np.hypot(upd.points[:, 0] - 0.7, upd.points[:, 1]))
     assert 0.86 < upd.zeta[ridge] < 0.95  # tends to cos(30 deg) = 0.866
@@ -144,10 +157,16 @@ def test_footprint_check_lethal_mean_max_and_unknown_policies():
     circle = FootprintChecker(FootprintConfig(shape="circle", radius=0.1))
     assert circle.check(grid, (0.0, 0.0, 0.0), "cost").cells == 5
     grid["cost"][9, 9:11] = np.nan  # 2 of the 9 cells unknown
-    ignore = FootprintChecker(square, FootprintCheckSettings(unknown_policy="ignore")).check(grid, (0.0, 0.0, 0.0), "cost")
+    ignore = FootprintChecker(square, FootprintCheckSettings(unknown_policy="ignore")).check(
+        grid, (0.0, 0.0, 0.0), "cost"
+    )
     assert ignore.unknown_cells == 2 and not ignore.lethal
-    fixed = FootprintChecker(square, FootprintCheckSettings(unknown_policy="fixed_cost", unknown_cost=0.65))
-    assert fixed.check(grid, (0.0, 0.0, 0.0), "cost").mean_cost == pytest.approx((6 * 0.2 + 0.8 + 2 * 0.65) / 9, abs=1e-6)
+    fixed = FootprintChecker(
+        square, FootprintCheckSettings(unknown_policy="fixed_cost", unknown_cost=0.65)
+    )
+    assert fixed.check(grid, (0.0, 0.0, 0.0), "cost").mean_cost == pytest.approx(
+        (6 * 0.2 + 0.8 + 2 * 0.65) / 9, abs=1e-6
+    )
     lethal = FootprintChecker(square, FootprintCheckSettings(unknown_policy="lethal"))
     assert lethal.check(grid, (0.0, 0.0, 0.0), "cost").lethal
     outside = FootprintChecker(square).check(grid, (5.0, 5.0, 0.0), "cost")
