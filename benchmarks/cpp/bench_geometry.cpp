@@ -1,7 +1,11 @@
 // Geometric traversability speed: slope + roughness + step + cost on 400 x 400 maps at several
 // radii (radius independence), against a one-pass lower bound; UPD on a 131,072-point scan.
 // Single thread. Rows are JSON for benchmarks/run.py.
+#include <sys/resource.h>
+
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -84,7 +88,21 @@ double geometry_ms(GridMap& map, double radius) {
 
 }  // namespace
 
+// The 1-minute load average (other processes competing for the cores) and this process's nice
+// value, so that a reader can judge how much of a figure is contention on a shared machine.
+void context_row() {
+    double load = -1.0;
+    if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+        if (std::fscanf(f, "%lf", &load) != 1) load = -1.0;
+        std::fclose(f);
+    }
+    errno = 0;
+    const int nice = getpriority(PRIO_PROCESS, 0);
+    bench::row("1-minute load average at start", load, "", "", "nice " + std::to_string(errno ? 0 : nice));
+}
+
 int main() {
+    context_row();
     GridMap coarse = terrain(0.1);
     const double lb = lower_bound_ms(coarse);
     bench::row("lower bound: read elevation, write 4 layers, 400 x 400", lb, "ms", "",
@@ -123,6 +141,13 @@ int main() {
                    " points kept), normals r 0.4 m, descriptor r 0.5 m (one KdTreeFLANN search per point), "
                    "single thread, median of 7");
     bench::row("UPD on a 131072-point scan, fastest run", upd_best, "ms", "", "minimum of 7 runs");
+    UpdConfig fine_voxels = upd;  // the warthog preset's voxel size, for comparison
+    fine_voxels.voxel_size = 0.1;
+    fine_voxels.normal_radius = 0.3;
+    UpdResult fine_result;
+    const double fine_ms = median_and_min_ms(3, [&] { fine_result = compute_upd(points, fine_voxels); }).first;
+    bench::row("UPD on the same scan, VoxelGrid 0.1 m", fine_ms, "ms", "",
+               std::to_string(fine_result.points.rows()) + " points kept, normals r 0.3 m, descriptor r 0.5 m");
     UpdConfig floor = upd;
     floor.normal_radius = 1e-3;  // the searches find only the point itself: copy, voxel grid, tree, searches
     floor.descriptor_radius = 1e-3;
