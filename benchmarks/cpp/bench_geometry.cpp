@@ -22,11 +22,11 @@ using namespace hybridtrav;
 
 namespace {
 
-// Median and minimum wall time (ms) of `repeats` calls after a warm-up. The minimum is the run least
+// Median and minimum wall time (ms) of `repeats` calls after three warm-up calls. The minimum is the run least
 // disturbed by other processes on a shared machine; the median is the figure compared to targets.
 template <typename F>
 std::pair<double, double> median_and_min_ms(int repeats, F&& f) {
-    f();
+    for (int i = 0; i < 3; ++i) f();  // warm-up: first-touch page faults, caches, clock ramp-up
     std::vector<double> times;
     for (int i = 0; i < repeats; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
