@@ -8,4 +8,5 @@ PYBIND11_MODULE(_core, m) {
     hybridtrav::bindings::bind_camera(m);
     hybridtrav::bindings::bind_semantic_projector(m);
     hybridtrav::bindings::bind_elevation_mapper(m);
+    hybridtrav::bindings::bind_geometry(m);
 }
