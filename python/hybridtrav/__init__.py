@@ -15,6 +15,10 @@ __version__ = "0.1.0"
 # public name -> module that defines it
 _LAZY_EXPORTS: dict[str, str] = {
     "GridMap": "hybridtrav._core",
+    "ERFNet": "hybridtrav.segmentation",
+    "Segmenter": "hybridtrav.segmentation",
+    "TorchScriptSegmenter": "hybridtrav.segmentation",
+    "OracleSegmenter": "hybridtrav.segmentation",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]

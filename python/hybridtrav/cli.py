@@ -45,3 +45,8 @@ def main(
 from hybridtrav.smoke import smoke_command  # noqa: E402  (replaced by the pipeline demo)
 
 app.command("demo")(smoke_command)
+from hybridtrav.segmentation.cli import evaluate_command, export_model_command, train_command  # noqa: E402
+
+app.command("train")(train_command)
+app.command("evaluate")(evaluate_command)
+app.command("export-model")(export_model_command)
