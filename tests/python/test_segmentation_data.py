@@ -124,3 +124,15 @@ def test_class_weight_formula_by_hand():
     assert count_pixels([np.array([[1, 1], [2, 0]])], 4).tolist() == [1, 2, 1, 0]
     with pytest.raises(ValueError, match="c must exceed 1"):
         erfnet_class_weights(counts, c=1.0)
+
+
+def test_split_lists_written_in_time_blocks_for_a_simulated_folder(rellis_sample_dir, tmp_path):
+    from hybridtrav.segmentation.dataset import write_split_lists
+
+    root = make_rellis_layout(rellis_sample_dir, tmp_path, copies=10, size=(16, 8))
+    for name in ("train", "val", "test"):
+        (root / f"{name}.lst").unlink()
+    counts = write_split_lists(root, 0.2, 0.2)
+    assert counts == {"train": 6, "val": 2, "test": 2}
+    test_frames = [p.image.name for p in load_split(root, "test")]
+    assert test_frames == ["frame000008-0_8.jpg", "frame000009-0_9.jpg"]  # the last block in time

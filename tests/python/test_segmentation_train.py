@@ -62,3 +62,47 @@ def test_torchrun_two_cpu_processes_with_ddp(rellis_sample_dir, tmp_path):
     log = (out / "train.log").read_text()
     assert "world size 2" in log
     assert load_checkpoint(out / "encoder" / "best.pt")["encoder_only"] is True
+
+
+def test_encoder_pretraining_on_an_image_folder_feeds_stage_two(tmp_path):
+    import numpy as np
+    from PIL import Image
+
+    from hybridtrav.segmentation.checkpoint import load_encoder_weights
+    from hybridtrav.segmentation.erfnet import ERFNet
+    from hybridtrav.segmentation.imagefolder import ImageFolderDataset
+
+    rng = np.random.default_rng(0)
+    for split in ("train", "val"):
+        for name, colour in (("red", (200, 0, 0)), ("blue", (0, 0, 200))):
+            folder = tmp_path / "imf" / split / name
+            folder.mkdir(parents=True)
+            for i in range(2):
+                noise = (rng.random((30, 40, 3)) * 50).astype(np.uint8)
+                Image.fromarray(noise + np.array(colour, np.uint8)).save(folder / f"{i}.png")
+    data = ImageFolderDataset(tmp_path / "imf" / "val", size=32)
+    image, label = data[3]
+    assert data.classes == ["blue", "red"] and image.shape == (3, 32, 32) and label == 1
+    result = train(_config(tmp_path / "imf", tmp_path / "pre", stage="pretrain", max_batches=1))
+    state = load_checkpoint(result["pretrain"])
+    assert state["classes"] == ["blue", "red"] and all(k.startswith("encoder.") for k in state["model"])
+    net = ERFNet(19)
+    assert load_encoder_weights(net, result["pretrain"]) > 200
+    assert torch.equal(net.state_dict()["encoder.initial_block.conv.weight"],
+                       state["model"]["encoder.initial_block.conv.weight"])
+
+
+def test_gscnn_trains_with_the_same_trainer_and_exports(rellis_sample_dir, tmp_path):
+    from hybridtrav.segmentation.export import export_model
+    from hybridtrav.segmentation.segmenter import TorchScriptSegmenter
+
+    root = make_tiny_rellis(rellis_sample_dir, tmp_path / "data")
+    results = train(_config(root, tmp_path / "gs", model="gscnn"))
+    assert set(results) == {"gscnn"}
+    assert load_checkpoint(results["gscnn"])["model_name"] == "gscnn"
+    model = export_model(results["gscnn"], tmp_path / "gscnn.pt")
+    segmenter = TorchScriptSegmenter(model, optimize=False, warmup=0)
+    import numpy as np
+
+    mask = segmenter.segment(np.zeros((40, 64, 3), np.uint8))
+    assert mask.shape == (40, 64) and segmenter.model_name == "gscnn"

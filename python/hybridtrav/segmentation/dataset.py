@@ -21,7 +21,9 @@ from torch.utils.data import Dataset
 from hybridtrav.ontology import raw_to_train
 from hybridtrav.segmentation.transforms import augment_pair, image_to_tensor, resize_pair
 
-__all__ = ["ImageLabelPair", "read_split_list", "scan_rellis_folder", "load_split", "RellisImageDataset"]
+__all__ = [
+    "ImageLabelPair", "read_split_list", "scan_rellis_folder", "load_split", "RellisImageDataset", "write_split_lists",
+]
 
 IMAGE_DIR = "pylon_camera_node"
 LABEL_DIR = "pylon_camera_node_label_id"
@@ -157,3 +159,44 @@ class RellisImageDataset(Dataset):
             rng = np.random.default_rng((self.seed, self.epoch, index))
             image_np, label_np = augment_pair(image_np, label_np, rng)
         return image_to_tensor(image_np), torch.from_numpy(np.ascontiguousarray(label_np)).long()
+
+
+def write_split_lists(root: Path, val_fraction: float = 0.15, test_fraction: float = 0.15) -> dict[str, int]:
+    """Write ``train.lst`` / ``val.lst`` / ``test.lst`` for a RELLIS-layout folder that has none.
+
+    Consecutive frames are near-duplicates, so frames are never split at random: with three or
+    more sequences whole sequences go to each split (the last ones to test, then val), otherwise
+    each sequence is cut into contiguous blocks in time (train first, then val, then test).
+    Returns the number of pairs per split.
+    """
+    root = Path(root)
+    if not (0 < val_fraction < 1 and 0 < test_fraction < 1 and val_fraction + test_fraction < 1):
+        raise ValueError(f"fractions must be in (0, 1) with a sum < 1, got {val_fraction}, {test_fraction}")
+    pairs = scan_rellis_folder(root)
+    by_seq: dict[str, list[ImageLabelPair]] = {}
+    for pair in pairs:
+        by_seq.setdefault(pair.image.parent.parent.name, []).append(pair)
+    splits: dict[str, list[ImageLabelPair]] = {"train": [], "val": [], "test": []}
+    seqs = sorted(by_seq)
+    if len(seqs) >= 3:
+        n_test = max(1, round(len(seqs) * test_fraction))
+        n_val = max(1, round(len(seqs) * val_fraction))
+        for i, seq in enumerate(seqs):
+            name = "test" if i >= len(seqs) - n_test else "val" if i >= len(seqs) - n_test - n_val else "train"
+            splits[name] += by_seq[seq]
+    else:
+        for seq in seqs:
+            frames = by_seq[seq]
+            a = int(len(frames) * (1 - val_fraction - test_fraction))
+            b = int(len(frames) * (1 - test_fraction))
+            splits["train"] += frames[:a]
+            splits["val"] += frames[a:b]
+            splits["test"] += frames[b:]
+    for name, items in splits.items():
+        if not items:
+            raise ValueError(f"{root}: too few frames for a non-empty {name} split ({len(pairs)} pairs)")
+        lines = [f"{p.image.relative_to(root)} {p.label.relative_to(root)}" for p in items]
+        tmp = root / f"{name}.lst.tmp"
+        tmp.write_text("\n".join(lines) + "\n")
+        tmp.replace(root / f"{name}.lst")
+    return {name: len(items) for name, items in splits.items()}
