@@ -74,7 +74,9 @@ class SegmentationWrapper(nn.Module):
         height, width = image.shape[0], image.shape[1]
         if out_height <= 0:
             out_height, out_width = height, width
-        x = image.permute(2, 0, 1).unsqueeze(0).float() / 255.0
+        # unsqueeze before permute: a (1, 3, H, W) view with channels-last strides and a proper
+        # batch stride (permute-then-unsqueeze gives batch stride 3, which oneDNN reorders slowly).
+        x = image.unsqueeze(0).permute(0, 3, 1, 2).float() / 255.0
         if height != self.input_height or width != self.input_width:
             x = F.interpolate(x, size=[self.input_height, self.input_width], mode="bilinear",
                               align_corners=False, antialias=True)
