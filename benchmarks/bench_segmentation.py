@@ -61,34 +61,64 @@ def run(ctx) -> list[dict]:
     rows: list[dict] = []
     load = "load average %.1f at start (2-core machine shared with other jobs)" % os.getloadavg()[0]
     with tempfile.TemporaryDirectory() as tmp:
-        for name, cls, eager_repeats in (("ERFNet", ERFNet, repeats), ("Gated-SCNN", GSCNN, max(3, repeats // 4))):
+        for name, cls, eager_repeats in (
+            ("ERFNet", ERFNet, repeats),
+            ("Gated-SCNN", GSCNN, max(3, repeats // 4)),
+        ):
             torch.manual_seed(0)
             net = cls(19).eval()
-            path = export_module(net, Path(tmp) / f"{name}.pt", "gscnn" if cls is GSCNN else "erfnet")
+            path = export_module(
+                net, Path(tmp) / f"{name}.pt", "gscnn" if cls is GSCNN else "erfnet"
+            )
             fast = TorchScriptSegmenter(path, precision="auto")
             threads = torch.get_num_threads()
             note = f"{fast.precision}, channels-last, frozen TorchScript; torch threads {threads}"
-            rows.append({"figure": f"{name} 640x400 shipped CPU path, one image", "unit": "s",
-                         "value": _median_time(lambda: fast.segment(small), eager_repeats),
-                         "target": "<= 0.10 s (paper GTX 960: 0.094 s)" if cls is ERFNet else "paper GTX 960: 0.935 s",
-                         "note": note})
+            rows.append(
+                {
+                    "figure": f"{name} 640x400 shipped CPU path, one image",
+                    "unit": "s",
+                    "value": _median_time(lambda: fast.segment(small), eager_repeats),
+                    "target": "<= 0.10 s (paper GTX 960: 0.094 s)"
+                    if cls is ERFNet
+                    else "paper GTX 960: 0.935 s",
+                    "note": note,
+                }
+            )
             if cls is ERFNet:
-                rows.append({"figure": "ERFNet 1920x1200 image -> 1920x1200 mask, shipped path", "unit": "s",
-                             "value": _median_time(lambda: fast.segment(camera), max(3, repeats // 2)),
-                             "target": "", "note": note + "; includes antialiased resize and mask upsampling"})
+                rows.append(
+                    {
+                        "figure": "ERFNet 1920x1200 image -> 1920x1200 mask, shipped path",
+                        "unit": "s",
+                        "value": _median_time(lambda: fast.segment(camera), max(3, repeats // 2)),
+                        "target": "",
+                        "note": note + "; includes antialiased resize and mask upsampling",
+                    }
+                )
                 fp32 = TorchScriptSegmenter(path, precision="fp32")
-                rows.append({"figure": "ERFNet 640x400 frozen TorchScript fp32, one image", "unit": "s",
-                             "value": _median_time(lambda: fp32.segment(small), repeats), "target": "",
-                             "note": f"fp32 frozen + optimize_for_inference; torch threads {threads}"})
+                rows.append(
+                    {
+                        "figure": "ERFNet 640x400 frozen TorchScript fp32, one image",
+                        "unit": "s",
+                        "value": _median_time(lambda: fp32.segment(small), repeats),
+                        "target": "",
+                        "note": f"fp32 frozen + optimize_for_inference; torch threads {threads}",
+                    }
+                )
             x = torch.from_numpy(small).permute(2, 0, 1)[None].float() / 255
 
             def eager() -> None:
                 with torch.no_grad():
                     net(x)
 
-            rows.append({"figure": f"{name} 640x400 fp32 eager network forward", "unit": "s",
-                         "value": _median_time(eager, eager_repeats, warmup=1), "target": "",
-                         "note": f"torch.no_grad, NCHW float32; torch threads {threads}"})
+            rows.append(
+                {
+                    "figure": f"{name} 640x400 fp32 eager network forward",
+                    "unit": "s",
+                    "value": _median_time(eager, eager_repeats, warmup=1),
+                    "target": "",
+                    "note": f"torch.no_grad, NCHW float32; torch threads {threads}",
+                }
+            )
     for row in rows:
         row["note"] += "; " + load
     return rows

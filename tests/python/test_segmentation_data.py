@@ -15,13 +15,20 @@ from PIL import Image
 
 from hybridtrav.ontology import IGNORE_TRAIN_ID, by_name
 from hybridtrav.segmentation.class_weights import count_pixels, erfnet_class_weights
-from hybridtrav.segmentation.dataset import RellisImageDataset, load_split, read_split_list, scan_rellis_folder
+from hybridtrav.segmentation.dataset import (
+    RellisImageDataset,
+    load_split,
+    read_split_list,
+    scan_rellis_folder,
+)
 from hybridtrav.segmentation.transforms import augment_pair, downscale_label
 
 STEM = "frame000104-1581624663_149"
 
 
-def make_rellis_layout(sample_dir: Path, root: Path, copies: int = 1, size: tuple[int, int] | None = None) -> Path:
+def make_rellis_layout(
+    sample_dir: Path, root: Path, copies: int = 1, size: tuple[int, int] | None = None
+) -> Path:
     """A RELLIS-layout folder with ``copies`` frames of the real sample (optionally resized) and .lst files."""
     lines = []
     image = Image.open(sample_dir / f"{STEM}.jpg").convert("RGB")
@@ -32,20 +39,28 @@ def make_rellis_layout(sample_dir: Path, root: Path, copies: int = 1, size: tupl
         seq = root / "00000"
         (seq / "pylon_camera_node").mkdir(parents=True, exist_ok=True)
         (seq / "pylon_camera_node_label_id").mkdir(parents=True, exist_ok=True)
-        img, lab = (image, label) if i % 2 == 0 else (image.transpose(Image.FLIP_LEFT_RIGHT), label.transpose(Image.FLIP_LEFT_RIGHT))
+        img, lab = (
+            (image, label)
+            if i % 2 == 0
+            else (image.transpose(Image.FLIP_LEFT_RIGHT), label.transpose(Image.FLIP_LEFT_RIGHT))
+        )
         name = f"frame{i:06d}-0_{i}"
         if size is None and i == 0:
             shutil.copy(sample_dir / f"{STEM}.jpg", seq / "pylon_camera_node" / f"{name}.jpg")
         else:
             img.save(seq / "pylon_camera_node" / f"{name}.jpg", quality=95)
         lab.save(seq / "pylon_camera_node_label_id" / f"{name}.png")
-        lines.append(f"00000/pylon_camera_node/{name}.jpg 00000/pylon_camera_node_label_id/{name}.png")
+        lines.append(
+            f"00000/pylon_camera_node/{name}.jpg 00000/pylon_camera_node_label_id/{name}.png"
+        )
     for split in ("train", "val", "test"):
         (root / f"{split}.lst").write_text("\n".join(lines) + "\n")
     return root
 
 
-def make_tiny_rellis(sample_dir: Path, root: Path, copies: int = 2, size: tuple[int, int] = (64, 40)) -> Path:
+def make_tiny_rellis(
+    sample_dir: Path, root: Path, copies: int = 2, size: tuple[int, int] = (64, 40)
+) -> Path:
     """The tiny training set of the segmentation tests: the real frame shrunk to 64x40."""
     return make_rellis_layout(sample_dir, root, copies, size)
 
@@ -56,15 +71,30 @@ def test_loader_reads_real_sample_at_full_and_network_size(rellis_sample_dir, tm
     assert len(pairs) == 1
     full = RellisImageDataset(pairs, size=(1920, 1200))
     image, label = full[0]
-    assert image.shape == (3, 1200, 1920) and 0.0 <= float(image.min()) and float(image.max()) <= 1.0
+    assert (
+        image.shape == (3, 1200, 1920) and 0.0 <= float(image.min()) and float(image.max()) <= 1.0
+    )
     # Pixel counts of the published sample, now as train ids: grass 415,080 and sky 498,914.
     counts = np.bincount(label.numpy().ravel(), minlength=19)
     assert counts[by_name("grass").train_id] == 415_080
     assert counts[by_name("sky").train_id] == 498_914
     assert counts[by_name("puddle").train_id] == 401_363
     present = {t for t in range(19) if counts[t]}
-    expected = {by_name(n).train_id for n in ("grass", "tree", "sky", "vehicle", "object", "person",
-                                                "fence", "bush", "puddle", "mud")}
+    expected = {
+        by_name(n).train_id
+        for n in (
+            "grass",
+            "tree",
+            "sky",
+            "vehicle",
+            "object",
+            "person",
+            "fence",
+            "bush",
+            "puddle",
+            "mud",
+        )
+    }
     assert present == expected
     small = RellisImageDataset(pairs, size=(640, 400))
     image, label = small[0]
@@ -78,7 +108,9 @@ def test_folder_scan_matches_list_and_load_split_falls_back(rellis_sample_dir, t
     root = make_rellis_layout(rellis_sample_dir, tmp_path, copies=3, size=(64, 40))
     (root / "00000" / "pylon_camera_node" / "unlabelled.jpg").write_bytes(b"")  # no label: skipped
     scanned = scan_rellis_folder(root)
-    assert [p.image.name for p in scanned] == [p.image.name for p in read_split_list(root / "val.lst")]
+    assert [p.image.name for p in scanned] == [
+        p.image.name for p in read_split_list(root / "val.lst")
+    ]
     (root / "val.lst").unlink()
     assert len(load_split(root, "val")) == 3  # no list: scan of the folder
     with pytest.raises(FileNotFoundError, match="listed file not found"):
@@ -100,7 +132,9 @@ def test_augmentation_flips_and_shifts_with_ignore_padding():
         kept = lab2[~pad]
         assert set(kept.tolist()) <= set(label.ravel().tolist())
         seen_shift |= bool(pad.any())
-        seen_flip |= bool(lab2[1, 2] in (label[1, ::-1][1:4]).tolist() and lab2[1, 2] != label[1, 2])
+        seen_flip |= bool(
+            lab2[1, 2] in (label[1, ::-1][1:4]).tolist() and lab2[1, 2] != label[1, 2]
+        )
     assert seen_flip and seen_shift
 
 

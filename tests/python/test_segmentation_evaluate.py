@@ -27,8 +27,9 @@ def _render(table) -> str:
 def test_oracle_scores_100_percent_over_the_present_classes(rellis_sample_dir, tmp_path):
     root = make_rellis_layout(rellis_sample_dir, tmp_path, copies=2, size=(160, 96))
     pairs = load_split(root, "test")
-    report = evaluate_segmenter(OracleSegmenter([p.label for p in pairs]), pairs, "oracle", progress=False,
-                                key_by_stem=True)
+    report = evaluate_segmenter(
+        OracleSegmenter([p.label for p in pairs]), pairs, "oracle", progress=False, key_by_stem=True
+    )
     # 9 real classes survive the shrink to 160x96 (vehicle's 207 full-res pixels may vanish).
     assert report.iou.miou_18 == 1.0 and report.iou.pixel_accuracy == 1.0
     assert report.iou.miou_19 == report.iou.defined_classes / 19
@@ -43,7 +44,9 @@ def test_cli_evaluate_oracle_writes_json_and_export_refuses_garbage(rellis_sampl
     root = make_rellis_layout(rellis_sample_dir, tmp_path / "data", copies=1, size=(160, 96))
     runner = CliRunner()
     out = tmp_path / "eval.json"
-    result = runner.invoke(app, ["evaluate", "oracle", "--data-root", str(root), "--json", str(out)])
+    result = runner.invoke(
+        app, ["evaluate", "oracle", "--data-root", str(root), "--json", str(out)]
+    )
     assert result.exit_code == 0, result.output
     record = json.loads(out.read_text())
     assert record[0]["miou_18"] == 1.0 and record[0]["iou"]["grass"] == 1.0

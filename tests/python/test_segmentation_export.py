@@ -55,7 +55,9 @@ def trained_model(sample, tmp_path_factory):
                 if (net(x).argmax(1) == y)[valid].float().mean() > 0.85:
                     break
     net.eval()
-    path = export_module(net, tmp_path_factory.mktemp("model") / "erfnet.pt", "erfnet", NET_W, NET_H)
+    path = export_module(
+        net, tmp_path_factory.mktemp("model") / "erfnet.pt", "erfnet", NET_W, NET_H
+    )
     return net, path
 
 
@@ -73,7 +75,10 @@ def test_export_load_equality_and_metadata(trained_model, sample):
     net, path = trained_model
     image, _ = sample
     loaded = torch.jit.load(str(path))  # torch.jit.load alone: no hybridtrav code needed
-    assert loaded.model_name == "erfnet" and (loaded.input_width, loaded.input_height) == (NET_W, NET_H)
+    assert loaded.model_name == "erfnet" and (loaded.input_width, loaded.input_height) == (
+        NET_W,
+        NET_H,
+    )
     assert loaded.class_names[1] == "grass" and loaded.train_to_raw.tolist()[16] == 31
     with torch.no_grad():
         mask = loaded(torch.from_numpy(image)).numpy()
@@ -105,12 +110,18 @@ def test_export_from_checkpoint_refuses_encoder_stage(tmp_path):
     from hybridtrav.segmentation.checkpoint import save_checkpoint
 
     net = ERFNet(19, encoder_only=True)
-    save_checkpoint({"model": net.state_dict(), "model_name": "erfnet", "encoder_only": True}, tmp_path / "enc.pt")
+    save_checkpoint(
+        {"model": net.state_dict(), "model_name": "erfnet", "encoder_only": True},
+        tmp_path / "enc.pt",
+    )
     with pytest.raises(ValueError, match="encoder-stage"):
         export_model(tmp_path / "enc.pt", tmp_path / "out.pt")
     assert not (tmp_path / "out.pt").exists()
     full = ERFNet(19)
-    save_checkpoint({"model": full.state_dict(), "model_name": "erfnet", "width": 64, "height": 40}, tmp_path / "full.pt")
+    save_checkpoint(
+        {"model": full.state_dict(), "model_name": "erfnet", "width": 64, "height": 40},
+        tmp_path / "full.pt",
+    )
     out = export_model(tmp_path / "full.pt", tmp_path / "out.pt")
     assert TorchScriptSegmenter(out, optimize=False, warmup=0).input_size == (64, 40)
 
@@ -122,7 +133,9 @@ class _Boom:
 
 def test_bad_model_files_are_refused_without_unpickling(tmp_path, trained_model, capsys):
     random_bytes = tmp_path / "random.pt"
-    random_bytes.write_bytes(np.random.default_rng(0).integers(0, 256, 4096, dtype=np.uint8).tobytes())
+    random_bytes.write_bytes(
+        np.random.default_rng(0).integers(0, 256, 4096, dtype=np.uint8).tobytes()
+    )
     with pytest.raises(ValueError, match="not a zip archive"):
         TorchScriptSegmenter(random_bytes)
     pickled = tmp_path / "pickle.pt"

@@ -32,8 +32,26 @@ def test_miou_from_hand_made_confusion_matrix():
 
 def test_readme_convention_on_the_published_gscnn_row():
     # The README's GSCNN IoUs: their sum / 19 is the README mean 50.13, / 18 the paper's 52.92.
-    ious = [97.02, 84.95, 78.52, 70.33, 83.82, 45.52, 90.31, 71.49, 66.03, 55.12, 2.92, 41.86,
-            46.51, 54.64, 6.90, 0.94, 44.18, 11.47]
+    ious = [
+        97.02,
+        84.95,
+        78.52,
+        70.33,
+        83.82,
+        45.52,
+        90.31,
+        71.49,
+        66.03,
+        55.12,
+        2.92,
+        41.86,
+        46.51,
+        54.64,
+        6.90,
+        0.94,
+        44.18,
+        11.47,
+    ]
     conf = np.zeros((19, 19))
     for t, value in enumerate(ious, start=1):  # IoU = TP / (TP + FN) with FN predicted as void
         conf[t, t] = value
@@ -52,4 +70,8 @@ def test_confusion_matrix_ignores_void_targets_and_refuses_bad_input():
         confusion_matrix(target, pred[:, :2])
     with pytest.raises(ValueError, match="predictions must lie"):
         confusion_matrix(target, pred + 30)
-    assert TRAIN_CLASS_NAMES[0] == "void" and TRAIN_CLASS_NAMES[1] == "grass" and len(TRAIN_CLASS_NAMES) == 19
+    assert (
+        TRAIN_CLASS_NAMES[0] == "void"
+        and TRAIN_CLASS_NAMES[1] == "grass"
+        and len(TRAIN_CLASS_NAMES) == 19
+    )

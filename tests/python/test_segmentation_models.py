@@ -103,4 +103,8 @@ def test_label_boundaries_and_sobel_by_hand():
     image = torch.zeros(1, 3, 5, 5)
     image[..., 3:] = 1.0  # a vertical step between columns 2 and 3
     mag = sobel_magnitude(image)[0, 0]
-    assert mag[2, 0] == pytest.approx(0.0, abs=1e-5) and mag[2, 2] == pytest.approx(4.0) and mag[2, 3] == pytest.approx(4.0)
+    assert (
+        mag[2, 0] == pytest.approx(0.0, abs=1e-5)
+        and mag[2, 2] == pytest.approx(4.0)
+        and mag[2, 3] == pytest.approx(4.0)
+    )

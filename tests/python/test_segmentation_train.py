@@ -21,12 +21,23 @@ REPO = Path(__file__).resolve().parents[2]
 
 
 def _config(root: Path, out: Path, **kw) -> TrainConfig:
-    base = dict(data_root=root, out_dir=out, width=64, height=40, epochs=1, num_workers=0, progress=False, lr=5e-3)
+    base = dict(
+        data_root=root,
+        out_dir=out,
+        width=64,
+        height=40,
+        epochs=1,
+        num_workers=0,
+        progress=False,
+        lr=5e-3,
+    )
     base.update(kw)
     return TrainConfig(**base)
 
 
-def test_two_stage_training_writes_weights_only_checkpoints_and_resumes(rellis_sample_dir, tmp_path):
+def test_two_stage_training_writes_weights_only_checkpoints_and_resumes(
+    rellis_sample_dir, tmp_path
+):
     root = make_tiny_rellis(rellis_sample_dir, tmp_path / "data")
     out = tmp_path / "run"
     results = train(_config(root, out))
@@ -35,9 +46,14 @@ def test_two_stage_training_writes_weights_only_checkpoints_and_resumes(rellis_s
     assert enc["encoder_only"] is True and dec["encoder_only"] is False
     assert 0.0 <= dec["miou"] <= 1.0
     # Stage two started from stage one's encoder: tensors the decoder stage never trains agree.
-    assert torch.equal(enc["model"]["encoder.output_conv.weight"], dec["model"]["encoder.output_conv.weight"])
+    assert torch.equal(
+        enc["model"]["encoder.output_conv.weight"], dec["model"]["encoder.output_conv.weight"]
+    )
     log = (out / "train.log").read_text()
-    assert "stage encoder: class weights (c=1.20)" in log and "stage decoder: class weights (c=1.10)" in log
+    assert (
+        "stage encoder: class weights (c=1.20)" in log
+        and "stage decoder: class weights (c=1.10)" in log
+    )
     assert "encoder tensors loaded" in log
     # Resume: one more epoch of the decoder stage continues from epoch 1.
     train(_config(root, out, stage="decoder", epochs=2, resume=True))
@@ -54,9 +70,33 @@ def test_torchrun_two_cpu_processes_with_ddp(rellis_sample_dir, tmp_path):
     root = make_tiny_rellis(rellis_sample_dir, tmp_path / "data", copies=4)
     out = tmp_path / "ddp"
     env = dict(os.environ, PYTHONPATH=str(REPO / "python"), OMP_NUM_THREADS="1")
-    cmd = [sys.executable, "-m", "torch.distributed.run", "--standalone", "--nproc_per_node", "2",
-           "-m", "hybridtrav", "train", str(root), "--out", str(out), "--stage", "encoder", "--epochs", "1",
-           "--width", "64", "--height", "40", "--workers", "0", "--device", "cpu", "--no-progress"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "torch.distributed.run",
+        "--standalone",
+        "--nproc_per_node",
+        "2",
+        "-m",
+        "hybridtrav",
+        "train",
+        str(root),
+        "--out",
+        str(out),
+        "--stage",
+        "encoder",
+        "--epochs",
+        "1",
+        "--width",
+        "64",
+        "--height",
+        "40",
+        "--workers",
+        "0",
+        "--device",
+        "cpu",
+        "--no-progress",
+    ]
     done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=240)
     assert done.returncode == 0, done.stderr[-3000:]
     log = (out / "train.log").read_text()
@@ -85,11 +125,15 @@ def test_encoder_pretraining_on_an_image_folder_feeds_stage_two(tmp_path):
     assert data.classes == ["blue", "red"] and image.shape == (3, 32, 32) and label == 1
     result = train(_config(tmp_path / "imf", tmp_path / "pre", stage="pretrain", max_batches=1))
     state = load_checkpoint(result["pretrain"])
-    assert state["classes"] == ["blue", "red"] and all(k.startswith("encoder.") for k in state["model"])
+    assert state["classes"] == ["blue", "red"] and all(
+        k.startswith("encoder.") for k in state["model"]
+    )
     net = ERFNet(19)
     assert load_encoder_weights(net, result["pretrain"]) > 200
-    assert torch.equal(net.state_dict()["encoder.initial_block.conv.weight"],
-                       state["model"]["encoder.initial_block.conv.weight"])
+    assert torch.equal(
+        net.state_dict()["encoder.initial_block.conv.weight"],
+        state["model"]["encoder.initial_block.conv.weight"],
+    )
 
 
 def test_gscnn_trains_with_the_same_trainer_and_exports(rellis_sample_dir, tmp_path):

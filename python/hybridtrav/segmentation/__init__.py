@@ -19,7 +19,6 @@ _LAZY: dict[str, str] = {
     "iou_from_confusion": "hybridtrav.segmentation.metrics",
     "confusion_matrix": "hybridtrav.segmentation.metrics",
     "TrainConfig": "hybridtrav.segmentation.train_config",
-    "train": "hybridtrav.segmentation.train",
     "export_model": "hybridtrav.segmentation.export",
     "export_module": "hybridtrav.segmentation.export",
     "Segmenter": "hybridtrav.segmentation.segmenter",

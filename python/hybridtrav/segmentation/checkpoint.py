@@ -66,12 +66,16 @@ def load_encoder_weights(model: nn.Module, path: Path) -> int:
         if not key.startswith("encoder."):
             continue
         source = state.get(key)
-        if key.startswith("encoder.output_conv.") and (source is None or source.shape != value.shape):
+        if key.startswith("encoder.output_conv.") and (
+            source is None or source.shape != value.shape
+        ):
             continue
         if source is None:
             raise KeyError(f"encoder weights {path} lack {key!r}")
         if source.shape != value.shape:
-            raise ValueError(f"encoder weights {path}: {key} has shape {tuple(source.shape)}, need {tuple(value.shape)}")
+            raise ValueError(
+                f"encoder weights {path}: {key} has shape {tuple(source.shape)}, need {tuple(value.shape)}"
+            )
         value.copy_(source)
         loaded += 1
     return loaded

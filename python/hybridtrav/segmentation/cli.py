@@ -11,11 +11,18 @@ __all__ = ["train_command", "evaluate_command", "export_model_command"]
 
 
 def train_command(
-    data_root: Path = typer.Argument(..., help="RELLIS-3D root (with train.lst/val.lst) or a RELLIS-layout folder; an image folder for --stage pretrain."),
-    out_dir: Path = typer.Option(Path("runs/erfnet"), "--out", help="Output folder (log, checkpoints)."),
+    data_root: Path = typer.Argument(
+        ...,
+        help="RELLIS-3D root (with train.lst/val.lst) or a RELLIS-layout folder; an image folder for --stage pretrain.",
+    ),
+    out_dir: Path = typer.Option(
+        Path("runs/erfnet"), "--out", help="Output folder (log, checkpoints)."
+    ),
     model: str = typer.Option("erfnet", help="erfnet or gscnn."),
     stage: str = typer.Option("both", help="both, encoder, decoder or pretrain (ERFNet)."),
-    train_split: str = typer.Option("train", help="Split name (<root>/<name>.lst), a .lst path, or 'all' (scan)."),
+    train_split: str = typer.Option(
+        "train", help="Split name (<root>/<name>.lst), a .lst path, or 'all' (scan)."
+    ),
     val_split: str = typer.Option("val", help="Validation split, as --train-split."),
     width: int = typer.Option(640, help="Network input width (multiple of 8)."),
     height: int = typer.Option(400, help="Network input height (multiple of 8)."),
@@ -24,10 +31,14 @@ def train_command(
     lr: float = typer.Option(5e-4, help="Adam learning rate."),
     weight_decay: float = typer.Option(2e-4, help="Adam weight decay."),
     patience: int = typer.Option(5, help="Epochs without mIoU gain before the lr is halved."),
-    encoder_weights: Optional[Path] = typer.Option(None, help="Encoder checkpoint to start from (stage one or pretrain)."),
+    encoder_weights: Optional[Path] = typer.Option(
+        None, help="Encoder checkpoint to start from (stage one or pretrain)."
+    ),
     resume: bool = typer.Option(False, help="Resume each stage from its last.pt."),
     workers: int = typer.Option(2, help="DataLoader worker processes."),
-    device: str = typer.Option("auto", help="auto, cpu, cuda or cuda:N (torchrun sets the GPU per process)."),
+    device: str = typer.Option(
+        "auto", help="auto, cpu, cuda or cuda:N (torchrun sets the GPU per process)."
+    ),
     max_batches: Optional[int] = typer.Option(None, help="Cap batches per epoch (quick runs)."),
     seed: int = typer.Option(0, help="Random seed."),
     progress: bool = typer.Option(True, help="Show progress bars."),
@@ -38,10 +49,26 @@ def train_command(
 
     try:
         cfg = TrainConfig(
-            data_root=data_root, out_dir=out_dir, model=model, stage=stage, train_split=train_split,
-            val_split=val_split, width=width, height=height, epochs=epochs, batch_size=batch_size, lr=lr,
-            weight_decay=weight_decay, plateau_patience=patience, encoder_weights=encoder_weights,
-            resume=resume, num_workers=workers, device=device, max_batches=max_batches, seed=seed, progress=progress,
+            data_root=data_root,
+            out_dir=out_dir,
+            model=model,
+            stage=stage,
+            train_split=train_split,
+            val_split=val_split,
+            width=width,
+            height=height,
+            epochs=epochs,
+            batch_size=batch_size,
+            lr=lr,
+            weight_decay=weight_decay,
+            plateau_patience=patience,
+            encoder_weights=encoder_weights,
+            resume=resume,
+            num_workers=workers,
+            device=device,
+            max_batches=max_batches,
+            seed=seed,
+            progress=progress,
         )
         results = train(cfg)
     except (ValueError, FileNotFoundError, KeyError) as error:
@@ -52,12 +79,18 @@ def train_command(
 
 
 def evaluate_command(
-    models: List[str] = typer.Argument(..., help="Exported model files (.pt from export-model), or 'oracle'."),
-    data_root: Path = typer.Option(..., "--data-root", help="RELLIS-3D root or RELLIS-layout folder."),
+    models: List[str] = typer.Argument(
+        ..., help="Exported model files (.pt from export-model), or 'oracle'."
+    ),
+    data_root: Path = typer.Option(
+        ..., "--data-root", help="RELLIS-3D root or RELLIS-layout folder."
+    ),
     split: str = typer.Option("test", help="Split name, .lst path or 'all'."),
     precision: str = typer.Option("auto", help="CPU precision: auto, bf16 or fp32."),
     device: str = typer.Option("cpu", help="cpu or cuda[:N]."),
-    threads: Optional[int] = typer.Option(None, help="Torch CPU threads (default: all usable cores)."),
+    threads: Optional[int] = typer.Option(
+        None, help="Torch CPU threads (default: all usable cores)."
+    ),
     limit: Optional[int] = typer.Option(None, help="Evaluate only the first N images."),
     output: Optional[Path] = typer.Option(None, "--json", help="Also write the results as JSON."),
 ) -> None:
@@ -65,7 +98,12 @@ def evaluate_command(
     from rich.console import Console
 
     from hybridtrav.segmentation.dataset import load_split
-    from hybridtrav.segmentation.evaluate import evaluate_segmenter, iou_table, reports_to_json, time_table
+    from hybridtrav.segmentation.evaluate import (
+        evaluate_segmenter,
+        iou_table,
+        reports_to_json,
+        time_table,
+    )
     from hybridtrav.segmentation.segmenter import OracleSegmenter, TorchScriptSegmenter
 
     try:
@@ -89,7 +127,9 @@ def evaluate_command(
 
 
 def export_model_command(
-    checkpoint: Path = typer.Argument(..., help="Training checkpoint (e.g. runs/erfnet/decoder/best.pt)."),
+    checkpoint: Path = typer.Argument(
+        ..., help="Training checkpoint (e.g. runs/erfnet/decoder/best.pt)."
+    ),
     output: Path = typer.Argument(..., help="TorchScript file to write."),
     width: Optional[int] = typer.Option(None, help="Network input width (default: as trained)."),
     height: Optional[int] = typer.Option(None, help="Network input height (default: as trained)."),

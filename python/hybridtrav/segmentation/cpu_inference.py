@@ -43,7 +43,9 @@ def choose_threads(requested: int | None = None) -> int:
     return threads
 
 
-def optimize_for_cpu(module: torch.jit.ScriptModule, precision: str = "auto") -> tuple[torch.jit.ScriptModule, str]:
+def optimize_for_cpu(
+    module: torch.jit.ScriptModule, precision: str = "auto"
+) -> tuple[torch.jit.ScriptModule, str]:
     """Return the frozen, inference-optimised module and the precision used (``bf16`` or ``fp32``).
 
     ``precision``: ``auto`` (bf16 where supported), ``bf16`` (raises ValueError if unsupported) or

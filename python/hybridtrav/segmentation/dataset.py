@@ -22,7 +22,12 @@ from hybridtrav.ontology import raw_to_train
 from hybridtrav.segmentation.transforms import augment_pair, image_to_tensor, resize_pair
 
 __all__ = [
-    "ImageLabelPair", "read_split_list", "scan_rellis_folder", "load_split", "RellisImageDataset", "write_split_lists",
+    "ImageLabelPair",
+    "read_split_list",
+    "scan_rellis_folder",
+    "load_split",
+    "RellisImageDataset",
+    "write_split_lists",
 ]
 
 IMAGE_DIR = "pylon_camera_node"
@@ -112,7 +117,9 @@ def load_pair(pair: ImageLabelPair) -> tuple[Image.Image, Image.Image]:
     image = Image.open(pair.image).convert("RGB")
     label = Image.open(pair.label)
     if label.mode not in ("L", "P", "I", "I;16"):
-        raise ValueError(f"label {pair.label} must be a single-channel id image, got mode {label.mode}")
+        raise ValueError(
+            f"label {pair.label} must be a single-channel id image, got mode {label.mode}"
+        )
     return image, label
 
 
@@ -125,7 +132,11 @@ class RellisImageDataset(Dataset):
     """
 
     def __init__(
-        self, pairs: list[ImageLabelPair], size: tuple[int, int] = (640, 400), augment: bool = False, seed: int = 0
+        self,
+        pairs: list[ImageLabelPair],
+        size: tuple[int, int] = (640, 400),
+        augment: bool = False,
+        seed: int = 0,
     ) -> None:
         if not pairs:
             raise ValueError("RellisImageDataset needs at least one image/label pair")
@@ -161,7 +172,9 @@ class RellisImageDataset(Dataset):
         return image_to_tensor(image_np), torch.from_numpy(np.ascontiguousarray(label_np)).long()
 
 
-def write_split_lists(root: Path, val_fraction: float = 0.15, test_fraction: float = 0.15) -> dict[str, int]:
+def write_split_lists(
+    root: Path, val_fraction: float = 0.15, test_fraction: float = 0.15
+) -> dict[str, int]:
     """Write ``train.lst`` / ``val.lst`` / ``test.lst`` for a RELLIS-layout folder that has none.
 
     Consecutive frames are near-duplicates, so frames are never split at random: with three or
@@ -171,7 +184,9 @@ def write_split_lists(root: Path, val_fraction: float = 0.15, test_fraction: flo
     """
     root = Path(root)
     if not (0 < val_fraction < 1 and 0 < test_fraction < 1 and val_fraction + test_fraction < 1):
-        raise ValueError(f"fractions must be in (0, 1) with a sum < 1, got {val_fraction}, {test_fraction}")
+        raise ValueError(
+            f"fractions must be in (0, 1) with a sum < 1, got {val_fraction}, {test_fraction}"
+        )
     pairs = scan_rellis_folder(root)
     by_seq: dict[str, list[ImageLabelPair]] = {}
     for pair in pairs:
@@ -182,7 +197,13 @@ def write_split_lists(root: Path, val_fraction: float = 0.15, test_fraction: flo
         n_test = max(1, round(len(seqs) * test_fraction))
         n_val = max(1, round(len(seqs) * val_fraction))
         for i, seq in enumerate(seqs):
-            name = "test" if i >= len(seqs) - n_test else "val" if i >= len(seqs) - n_test - n_val else "train"
+            name = (
+                "test"
+                if i >= len(seqs) - n_test
+                else "val"
+                if i >= len(seqs) - n_test - n_val
+                else "train"
+            )
             splits[name] += by_seq[seq]
     else:
         for seq in seqs:
@@ -194,7 +215,9 @@ def write_split_lists(root: Path, val_fraction: float = 0.15, test_fraction: flo
             splits["test"] += frames[b:]
     for name, items in splits.items():
         if not items:
-            raise ValueError(f"{root}: too few frames for a non-empty {name} split ({len(pairs)} pairs)")
+            raise ValueError(
+                f"{root}: too few frames for a non-empty {name} split ({len(pairs)} pairs)"
+            )
         lines = [f"{p.image.relative_to(root)} {p.label.relative_to(root)}" for p in items]
         tmp = root / f"{name}.lst.tmp"
         tmp.write_text("\n".join(lines) + "\n")

@@ -35,7 +35,9 @@ class DistContext:
 
 def _pick_device(device: str, local_rank: int) -> torch.device:
     if device == "auto":
-        return torch.device(f"cuda:{local_rank}") if torch.cuda.is_available() else torch.device("cpu")
+        return (
+            torch.device(f"cuda:{local_rank}") if torch.cuda.is_available() else torch.device("cpu")
+        )
     if device == "cuda":
         return torch.device(f"cuda:{local_rank}")
     return torch.device(device)

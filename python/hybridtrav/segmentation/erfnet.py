@@ -24,7 +24,9 @@ class DownsamplerBlock(nn.Module):
 
     def __init__(self, in_channels: int, out_channels: int) -> None:
         super().__init__()
-        self.conv = nn.Conv2d(in_channels, out_channels - in_channels, 3, stride=2, padding=1, bias=True)
+        self.conv = nn.Conv2d(
+            in_channels, out_channels - in_channels, 3, stride=2, padding=1, bias=True
+        )
         self.pool = nn.MaxPool2d(2, stride=2)
         self.bn = nn.BatchNorm2d(out_channels, eps=_BN_EPS)
 
@@ -41,8 +43,12 @@ class NonBottleneck1D(nn.Module):
         self.conv3x1_1 = nn.Conv2d(channels, channels, (3, 1), padding=(1, 0), bias=True)
         self.conv1x3_1 = nn.Conv2d(channels, channels, (1, 3), padding=(0, 1), bias=True)
         self.bn1 = nn.BatchNorm2d(channels, eps=_BN_EPS)
-        self.conv3x1_2 = nn.Conv2d(channels, channels, (3, 1), padding=(d, 0), dilation=(d, 1), bias=True)
-        self.conv1x3_2 = nn.Conv2d(channels, channels, (1, 3), padding=(0, d), dilation=(1, d), bias=True)
+        self.conv3x1_2 = nn.Conv2d(
+            channels, channels, (3, 1), padding=(d, 0), dilation=(d, 1), bias=True
+        )
+        self.conv1x3_2 = nn.Conv2d(
+            channels, channels, (1, 3), padding=(0, d), dilation=(1, d), bias=True
+        )
         self.bn2 = nn.BatchNorm2d(channels, eps=_BN_EPS)
         # Dropout2d(0) would still be a module in the graph; use Identity so that rate 0 costs nothing.
         self.dropout: nn.Module = nn.Dropout2d(dropout) if dropout > 0 else nn.Identity()
@@ -101,7 +107,9 @@ class ERFNetDecoder(nn.Module):
             NonBottleneck1D(16, 0.0, 1),
             NonBottleneck1D(16, 0.0, 1),
         )
-        self.output_conv = nn.ConvTranspose2d(16, num_classes, 2, stride=2, padding=0, output_padding=0)
+        self.output_conv = nn.ConvTranspose2d(
+            16, num_classes, 2, stride=2, padding=0, output_padding=0
+        )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
         return self.output_conv(self.layers(x))

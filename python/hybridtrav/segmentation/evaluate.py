@@ -46,7 +46,11 @@ class EvaluationReport:
 
 
 def evaluate_segmenter(
-    segmenter: Segmenter, pairs: list[ImageLabelPair], name: str, progress: bool = True, key_by_stem: bool = False
+    segmenter: Segmenter,
+    pairs: list[ImageLabelPair],
+    name: str,
+    progress: bool = True,
+    key_by_stem: bool = False,
 ) -> EvaluationReport:
     """Segment every image of ``pairs``, accumulate the confusion matrix and time each call.
 
@@ -78,8 +82,12 @@ def evaluate_segmenter(
             ).reshape(NUM_TRAIN_CLASSES, NUM_TRAIN_CLASSES)
             bar.advance(task)
     return EvaluationReport(
-        name=name, confusion=conf, iou=iou_from_confusion(conf), times=times,
-        precision=getattr(segmenter, "precision", "-"), threads=getattr(segmenter, "num_threads", 0),
+        name=name,
+        confusion=conf,
+        iou=iou_from_confusion(conf),
+        times=times,
+        precision=getattr(segmenter, "precision", "-"),
+        threads=getattr(segmenter, "num_threads", 0),
         input_size=getattr(segmenter, "input_size", None),
     )
 
@@ -107,12 +115,28 @@ def iou_table(reports: list[EvaluationReport]) -> Table:
 def time_table(reports: list[EvaluationReport]) -> Table:
     """Table II: mean time from loaded image to mask per model, over the evaluated images."""
     table = Table(title="Forward-pass time, loaded image -> mask (Table II form)")
-    for column in ("model", "network input", "precision", "threads", "images", "mean time (s)", "median (s)"):
+    for column in (
+        "model",
+        "network input",
+        "precision",
+        "threads",
+        "images",
+        "mean time (s)",
+        "median (s)",
+    ):
         table.add_column(column, justify="right" if column != "model" else "left")
     for r in reports:
         size = f"{r.input_size[0]}x{r.input_size[1]}" if r.input_size else "-"
         median = f"{np.median(r.times):.4f}" if r.times else "n/a"
-        table.add_row(r.name, size, r.precision, str(r.threads), str(len(r.times)), f"{r.mean_time:.4f}", median)
+        table.add_row(
+            r.name,
+            size,
+            r.precision,
+            str(r.threads),
+            str(len(r.times)),
+            f"{r.mean_time:.4f}",
+            median,
+        )
     return table
 
 
@@ -120,13 +144,25 @@ def reports_to_json(reports: list[EvaluationReport], path: Path) -> None:
     """Write the reports (IoUs by class name, both means, times) as JSON, atomically."""
     record = []
     for r in reports:
-        record.append({
-            "name": r.name, "precision": r.precision, "threads": r.threads,
-            "iou": {TRAIN_CLASS_NAMES[t]: (None if not math.isfinite(r.iou.iou[t]) else float(r.iou.iou[t]))
-                    for t in range(1, NUM_TRAIN_CLASSES)},
-            "miou_18": r.iou.miou_18, "miou_19_readme": r.iou.miou_19, "pixel_accuracy": r.iou.pixel_accuracy,
-            "mean_time_s": r.mean_time, "times_s": r.times, "confusion": r.confusion.tolist(),
-        })
+        record.append(
+            {
+                "name": r.name,
+                "precision": r.precision,
+                "threads": r.threads,
+                "iou": {
+                    TRAIN_CLASS_NAMES[t]: (
+                        None if not math.isfinite(r.iou.iou[t]) else float(r.iou.iou[t])
+                    )
+                    for t in range(1, NUM_TRAIN_CLASSES)
+                },
+                "miou_18": r.iou.miou_18,
+                "miou_19_readme": r.iou.miou_19,
+                "pixel_accuracy": r.iou.pixel_accuracy,
+                "mean_time_s": r.mean_time,
+                "times_s": r.times,
+                "confusion": r.confusion.tolist(),
+            }
+        )
     tmp = Path(path).with_suffix(".tmp")
     tmp.write_text(json.dumps(record, indent=1, allow_nan=True))
     tmp.replace(path)

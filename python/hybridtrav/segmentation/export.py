@@ -49,10 +49,14 @@ class _FirstOutput(nn.Module):
 class SegmentationWrapper(nn.Module):
     """uint8 RGB image -> uint8 raw-id mask; see the module docstring for every step."""
 
-    def __init__(self, net: nn.Module, model_name: str, input_width: int, input_height: int) -> None:
+    def __init__(
+        self, net: nn.Module, model_name: str, input_width: int, input_height: int
+    ) -> None:
         super().__init__()
         if input_width % 8 or input_height % 8:
-            raise ValueError(f"network input size must be divisible by 8, got {input_width}x{input_height}")
+            raise ValueError(
+                f"network input size must be divisible by 8, got {input_width}x{input_height}"
+            )
         self.net = net
         self.format = FORMAT
         self.model_name = model_name
@@ -60,7 +64,9 @@ class SegmentationWrapper(nn.Module):
         self.input_height = int(input_height)
         self.num_classes = NUM_TRAIN_CLASSES
         self.class_names = list(TRAIN_CLASS_NAMES)
-        self.register_buffer("train_to_raw", torch.from_numpy(train_to_raw(torch.arange(NUM_TRAIN_CLASSES).numpy())))
+        self.register_buffer(
+            "train_to_raw", torch.from_numpy(train_to_raw(torch.arange(NUM_TRAIN_CLASSES).numpy()))
+        )
         # Follows the network's dtype when the CPU path converts the module to bfloat16.
         self.register_buffer("dtype_probe", torch.zeros(1))
 
@@ -78,8 +84,13 @@ class SegmentationWrapper(nn.Module):
         # batch stride (permute-then-unsqueeze gives batch stride 3, which oneDNN reorders slowly).
         x = image.unsqueeze(0).permute(0, 3, 1, 2).float() / 255.0
         if height != self.input_height or width != self.input_width:
-            x = F.interpolate(x, size=[self.input_height, self.input_width], mode="bilinear",
-                              align_corners=False, antialias=True)
+            x = F.interpolate(
+                x,
+                size=[self.input_height, self.input_width],
+                mode="bilinear",
+                align_corners=False,
+                antialias=True,
+            )
         x = x.to(self.dtype_probe.dtype).contiguous(memory_format=torch.channels_last)
         ids = self.net(x).argmax(dim=1, keepdim=True).float()
         if out_height != self.input_height or out_width != self.input_width:
@@ -88,16 +99,26 @@ class SegmentationWrapper(nn.Module):
 
 
 def _metadata(wrapper: SegmentationWrapper) -> dict:
-    return {"format": FORMAT, "model_name": wrapper.model_name, "input_width": wrapper.input_width,
-            "input_height": wrapper.input_height, "num_classes": wrapper.num_classes,
-            "class_names": wrapper.class_names, "train_to_raw": wrapper.train_to_raw.tolist()}
+    return {
+        "format": FORMAT,
+        "model_name": wrapper.model_name,
+        "input_width": wrapper.input_width,
+        "input_height": wrapper.input_height,
+        "num_classes": wrapper.num_classes,
+        "class_names": wrapper.class_names,
+        "train_to_raw": wrapper.train_to_raw.tolist(),
+    }
 
 
-def export_module(net: nn.Module, output: Path, model_name: str, input_width: int = 640, input_height: int = 400) -> Path:
+def export_module(
+    net: nn.Module, output: Path, model_name: str, input_width: int = 640, input_height: int = 400
+) -> Path:
     """Script ``net`` (eval mode, CPU, float32) inside the wrapper and write it atomically to ``output``."""
     net = net.cpu().float().eval()
     if isinstance(getattr(net, "encoder_only", None), bool) and net.encoder_only:
-        raise ValueError("cannot export an encoder-only network: train (or load) the full network first")
+        raise ValueError(
+            "cannot export an encoder-only network: train (or load) the full network first"
+        )
     if model_name == "gscnn":
         net = _FirstOutput(net)
     wrapper = SegmentationWrapper(net, model_name, input_width, input_height).eval()
@@ -107,7 +128,9 @@ def export_module(net: nn.Module, output: Path, model_name: str, input_width: in
     fd, tmp = tempfile.mkstemp(prefix=output.name, suffix=".tmp", dir=output.parent)
     os.close(fd)
     try:
-        torch.jit.save(scripted, tmp, _extra_files={"metadata.json": json.dumps(_metadata(wrapper))})
+        torch.jit.save(
+            scripted, tmp, _extra_files={"metadata.json": json.dumps(_metadata(wrapper))}
+        )
         torch.jit.load(tmp)  # the file must load on its own before it replaces anything
         os.replace(tmp, output)
     except BaseException:
@@ -116,12 +139,16 @@ def export_module(net: nn.Module, output: Path, model_name: str, input_width: in
     return output
 
 
-def export_model(checkpoint: Path, output: Path, width: int | None = None, height: int | None = None) -> Path:
+def export_model(
+    checkpoint: Path, output: Path, width: int | None = None, height: int | None = None
+) -> Path:
     """Export the weights of a training checkpoint (``best.pt``) to one TorchScript file."""
     state = load_checkpoint(checkpoint)
     model_name = str(state.get("model_name", "erfnet"))
     if state.get("encoder_only"):
-        raise ValueError(f"{checkpoint} holds an encoder-stage network; export the decoder stage's best.pt")
+        raise ValueError(
+            f"{checkpoint} holds an encoder-stage network; export the decoder stage's best.pt"
+        )
     net = build_model(model_name, int(state.get("num_classes", NUM_TRAIN_CLASSES)))
     net.load_state_dict(state["model"])
     width = int(width or state.get("width", 640))

@@ -75,7 +75,9 @@ class GatedConv(nn.Module):
 class ASPP(nn.Module):
     """Atrous spatial pyramid pooling with an extra branch for the fused edge map."""
 
-    def __init__(self, in_ch: int, out_ch: int = 256, rates: tuple[int, int, int] = (12, 24, 36)) -> None:
+    def __init__(
+        self, in_ch: int, out_ch: int = 256, rates: tuple[int, int, int] = (12, 24, 36)
+    ) -> None:
         super().__init__()
         self.branches = nn.ModuleList(
             [_conv_bn_relu(in_ch, out_ch, 1)] + [_conv_bn_relu(in_ch, out_ch, 3, r) for r in rates]
@@ -109,19 +111,27 @@ class GSCNN(nn.Module):
         self.side4 = nn.Conv2d(512, 1, 1)
         self.shape_in = nn.Conv2d(64, 32, 1)
         self.res1, self.gate1 = BasicBlock(32, 32), GatedConv(32)
-        self.res2, self.reduce2, self.gate2 = BasicBlock(32, 32), nn.Conv2d(32, 16, 1), GatedConv(16)
+        self.res2, self.reduce2, self.gate2 = (
+            BasicBlock(32, 32),
+            nn.Conv2d(32, 16, 1),
+            GatedConv(16),
+        )
         self.res3, self.reduce3, self.gate3 = BasicBlock(16, 16), nn.Conv2d(16, 8, 1), GatedConv(8)
         self.edge_out = nn.Conv2d(8, 1, 1)
         self.fuse_gradient = nn.Conv2d(2, 1, 1)
         self.aspp = ASPP(512, 256)
         self.skip = _conv_bn_relu(64, 48, 1)
         self.head = nn.Sequential(
-            _conv_bn_relu(256 + 48, 256, 3), _conv_bn_relu(256, 256, 3), nn.Conv2d(256, num_classes, 1)
+            _conv_bn_relu(256 + 48, 256, 3),
+            _conv_bn_relu(256, 256, 3),
+            nn.Conv2d(256, num_classes, 1),
         )
 
     def forward(self, x: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
         if x.dim() != 4 or x.shape[1] != 3 or x.shape[2] % 8 != 0 or x.shape[3] % 8 != 0:
-            raise ValueError(f"GSCNN expects an (N, 3, H, W) batch with H, W divisible by 8, got {x.shape}")
+            raise ValueError(
+                f"GSCNN expects an (N, 3, H, W) batch with H, W divisible by 8, got {x.shape}"
+            )
         size = [x.shape[2], x.shape[3]]
         f1, f2, f3, f4 = self.backbone(x)
         s = _up(self.shape_in(f1), size)
@@ -129,9 +139,13 @@ class GSCNN(nn.Module):
         s = self.gate2(self.reduce2(self.res2(s)), _up(self.side3(f3), size))
         s = self.gate3(self.reduce3(self.res3(s)), _up(self.side4(f4), size))
         edge_logits = self.edge_out(s)
-        fused = torch.sigmoid(self.fuse_gradient(torch.cat([torch.sigmoid(edge_logits), sobel_magnitude(x)], 1)))
+        fused = torch.sigmoid(
+            self.fuse_gradient(torch.cat([torch.sigmoid(edge_logits), sobel_magnitude(x)], 1))
+        )
         context = self.aspp(f4, fused)
         low = self.skip(f1)
-        context = F.interpolate(context, size=[low.shape[2], low.shape[3]], mode="bilinear", align_corners=False)
+        context = F.interpolate(
+            context, size=[low.shape[2], low.shape[3]], mode="bilinear", align_corners=False
+        )
         logits = _up(self.head(torch.cat([context, low], dim=1)), size)
         return logits, edge_logits

@@ -58,7 +58,9 @@ class DualTaskLoss(nn.Module):
         edge_threshold: float = 0.8,
     ) -> None:
         super().__init__()
-        self.register_buffer("class_weights", class_weights if class_weights is not None else torch.empty(0))
+        self.register_buffer(
+            "class_weights", class_weights if class_weights is not None else torch.empty(0)
+        )
         self.ignore_index = ignore_index
         self.weights = weights
         self.edge_threshold = edge_threshold
@@ -74,19 +76,32 @@ class DualTaskLoss(nn.Module):
         gt_edges = label_boundaries(target, self.ignore_index)
         positives = gt_edges.sum()
         pos_weight = (gt_edges.numel() - positives) / positives.clamp(min=1.0)
-        edge = F.binary_cross_entropy_with_logits(edge_logits.float(), gt_edges, pos_weight=pos_weight)
+        edge = F.binary_cross_entropy_with_logits(
+            edge_logits.float(), gt_edges, pos_weight=pos_weight
+        )
         # Edges -> segmentation: CE only where the shape stream is confident of a boundary.
         confident = torch.sigmoid(edge_logits.detach()).squeeze(1) > self.edge_threshold
         att_target = torch.where(confident, target, torch.full_like(target, self.ignore_index))
-        att = self._ce(logits, att_target) if bool((att_target != self.ignore_index).any()) else logits.sum() * 0
+        att = (
+            self._ce(logits, att_target)
+            if bool((att_target != self.ignore_index).any())
+            else logits.sum() * 0
+        )
         # Segmentation -> edges: boundaries of the predicted probabilities must match the label's.
         valid = (target != self.ignore_index).unsqueeze(1)
         one_hot = F.one_hot(target.clamp(min=0), logits.shape[1]).permute(0, 3, 1, 2).float()
         pred_b = _probability_boundaries(torch.softmax(logits.float(), dim=1))
         gt_b = _probability_boundaries(one_hot)
-        region = ((gt_b.amax(1, keepdim=True) > 0) | (pred_b.detach().amax(1, keepdim=True) > 0.5)) & valid
+        region = (
+            (gt_b.amax(1, keepdim=True) > 0) | (pred_b.detach().amax(1, keepdim=True) > 0.5)
+        ) & valid
         diff = (pred_b - gt_b).abs().sum(1, keepdim=True)
         consistency = (diff * region).sum() / region.sum().clamp(min=1)
         w = self.weights
         total = w[0] * seg + w[1] * edge + w[2] * att + w[3] * consistency
-        return total, {"seg": seg.detach(), "edge": edge.detach(), "att": att.detach(), "consistency": consistency.detach()}
+        return total, {
+            "seg": seg.detach(),
+            "edge": edge.detach(),
+            "att": att.detach(),
+            "consistency": consistency.detach(),
+        }

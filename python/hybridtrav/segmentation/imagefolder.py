@@ -40,7 +40,9 @@ class ImageFolderDataset(Dataset):
             if f.suffix.lower() in _SUFFIXES
         ]
         if len(self.classes) < 2 or not self.samples:
-            raise ValueError(f"{self.root} needs >= 2 class sub-folders holding images, found {self.classes}")
+            raise ValueError(
+                f"{self.root} needs >= 2 class sub-folders holding images, found {self.classes}"
+            )
         self.size, self.augment, self.seed, self.epoch = size, augment, seed, 0
 
     def set_epoch(self, epoch: int) -> None:
@@ -71,7 +73,13 @@ class ImageFolderDataset(Dataset):
                 image = image.transpose(Image.FLIP_LEFT_RIGHT)
         else:
             scale = self.size * 256 / 224 / min(image.size)
-            image = image.resize((max(self.size, round(image.size[0] * scale)), max(self.size, round(image.size[1] * scale))), Image.BILINEAR)
+            image = image.resize(
+                (
+                    max(self.size, round(image.size[0] * scale)),
+                    max(self.size, round(image.size[1] * scale)),
+                ),
+                Image.BILINEAR,
+            )
             left, top = (image.size[0] - self.size) // 2, (image.size[1] - self.size) // 2
             image = image.crop((left, top, left + self.size, top + self.size))
         return image_to_tensor(np.array(image, dtype=np.uint8)), label

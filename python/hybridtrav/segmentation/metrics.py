@@ -23,7 +23,8 @@ __all__ = ["confusion_matrix", "IoUResult", "iou_from_confusion", "TRAIN_CLASS_N
 
 # Train id -> class name (train 0 is void; dirt shares it but cannot be predicted).
 TRAIN_CLASS_NAMES: tuple[str, ...] = tuple(
-    next(c.name for c in CLASSES if c.train_id == t and c.name != "dirt") for t in range(NUM_TRAIN_CLASSES)
+    next(c.name for c in CLASSES if c.train_id == t and c.name != "dirt")
+    for t in range(NUM_TRAIN_CLASSES)
 )
 
 
@@ -39,7 +40,9 @@ def confusion_matrix(
         np.asarray(prediction) if not isinstance(prediction, torch.Tensor) else prediction
     )
     if target.shape != prediction.shape:
-        raise ValueError(f"target shape {tuple(target.shape)} != prediction shape {tuple(prediction.shape)}")
+        raise ValueError(
+            f"target shape {tuple(target.shape)} != prediction shape {tuple(prediction.shape)}"
+        )
     t = target.reshape(-1).long()
     p = prediction.reshape(-1).long().to(t.device)
     keep = (t >= 0) & (t < num_classes)
@@ -47,8 +50,12 @@ def confusion_matrix(
         keep &= t != ignore_index
     t, p = t[keep], p[keep]
     if p.numel() and (p.min() < 0 or p.max() >= num_classes):
-        raise ValueError(f"predictions must lie in [0, {num_classes - 1}], got [{p.min()}, {p.max()}]")
-    return torch.bincount(t * num_classes + p, minlength=num_classes**2).reshape(num_classes, num_classes)
+        raise ValueError(
+            f"predictions must lie in [0, {num_classes - 1}], got [{p.min()}, {p.max()}]"
+        )
+    return torch.bincount(t * num_classes + p, minlength=num_classes**2).reshape(
+        num_classes, num_classes
+    )
 
 
 @dataclass(frozen=True)
@@ -62,7 +69,9 @@ class IoUResult:
     pixel_accuracy: float
 
 
-def iou_from_confusion(conf: torch.Tensor | np.ndarray, ignore_index: int = IGNORE_TRAIN_ID) -> IoUResult:
+def iou_from_confusion(
+    conf: torch.Tensor | np.ndarray, ignore_index: int = IGNORE_TRAIN_ID
+) -> IoUResult:
     """IoU per class and the 18- and 19-class means from a square confusion matrix."""
     conf = np.asarray(conf.cpu() if isinstance(conf, torch.Tensor) else conf, dtype=np.float64)
     if conf.ndim != 2 or conf.shape[0] != conf.shape[1]:
@@ -79,4 +88,6 @@ def iou_from_confusion(conf: torch.Tensor | np.ndarray, ignore_index: int = IGNO
     miou_19 = float(np.nansum(real_iou) / n)
     total = conf[real].sum()
     accuracy = float(tp[real].sum() / total) if total > 0 else float("nan")
-    return IoUResult(iou=iou, miou_18=miou_18, miou_19=miou_19, defined_classes=defined, pixel_accuracy=accuracy)
+    return IoUResult(
+        iou=iou, miou_18=miou_18, miou_19=miou_19, defined_classes=defined, pixel_accuracy=accuracy
+    )

@@ -48,17 +48,29 @@ class EncoderClassifier(nn.Module):
 def pretrain_encoder(cfg: TrainConfig, ctx: DistContext, log: logging.Logger) -> Path:
     """Train the classifier; return the path of the saved encoder weights."""
     split = (cfg.data_root / "train").is_dir() and (cfg.data_root / "val").is_dir()
-    train_set = ImageFolderDataset(cfg.data_root / "train" if split else cfg.data_root, CROP, augment=True, seed=cfg.seed)
+    train_set = ImageFolderDataset(
+        cfg.data_root / "train" if split else cfg.data_root, CROP, augment=True, seed=cfg.seed
+    )
     val_set = ImageFolderDataset(cfg.data_root / "val", CROP) if split else None
     sampler = DistributedSampler(train_set, ctx.world_size, ctx.rank, shuffle=True, seed=cfg.seed)
-    loader = DataLoader(train_set, cfg.batch_size, sampler=sampler, num_workers=cfg.num_workers, drop_last=len(train_set) > cfg.batch_size)
+    loader = DataLoader(
+        train_set,
+        cfg.batch_size,
+        sampler=sampler,
+        num_workers=cfg.num_workers,
+        drop_last=len(train_set) > cfg.batch_size,
+    )
     model = EncoderClassifier(len(train_set.classes)).to(ctx.device)
     if ctx.distributed:
-        model = nn.parallel.DistributedDataParallel(model, device_ids=[ctx.device.index] if ctx.device.type == "cuda" else None)
+        model = nn.parallel.DistributedDataParallel(
+            model, device_ids=[ctx.device.index] if ctx.device.type == "cuda" else None
+        )
     params = [p for p in model.parameters() if p.requires_grad]
     optimizer = torch.optim.SGD(params, lr=0.1, momentum=0.9, weight_decay=1e-4)
     best_path, best = cfg.out_dir / "pretrain" / "best.pt", -1.0
-    log.info("pretraining the encoder on %d images of %d classes", len(train_set), len(train_set.classes))
+    log.info(
+        "pretraining the encoder on %d images of %d classes", len(train_set), len(train_set.classes)
+    )
     for epoch in range(cfg.epochs):
         if epoch >= 15:
             for group in optimizer.param_groups:
@@ -81,13 +93,34 @@ def pretrain_encoder(cfg: TrainConfig, ctx: DistContext, log: logging.Logger) ->
             hits = torch.zeros(2, dtype=torch.float64, device=ctx.device)
             with torch.no_grad():
                 for images, labels in DataLoader(val_set, cfg.batch_size):
-                    hits += torch.tensor([(model(images.to(ctx.device)).argmax(1).cpu() == labels).sum().item(), len(labels)], dtype=torch.float64, device=ctx.device)
+                    hits += torch.tensor(
+                        [
+                            (model(images.to(ctx.device)).argmax(1).cpu() == labels).sum().item(),
+                            len(labels),
+                        ],
+                        dtype=torch.float64,
+                        device=ctx.device,
+                    )
             accuracy = float(hits[0] / hits[1])  # every rank scores the whole val set: no reduce
-        log.info("pretrain epoch %d/%d: loss %.4f, val top-1 %.4f", epoch + 1, cfg.epochs, total / max(1, len(loader)), accuracy)
+        log.info(
+            "pretrain epoch %d/%d: loss %.4f, val top-1 %.4f",
+            epoch + 1,
+            cfg.epochs,
+            total / max(1, len(loader)),
+            accuracy,
+        )
         if ctx.is_main and (accuracy >= best or val_set is None):
             best = accuracy
             state = {k: v for k, v in bare_state_dict(model).items() if k.startswith("encoder.")}
-            save_checkpoint({"model": state, "epoch": epoch, "top1": accuracy, "model_name": "erfnet-encoder",
-                             "classes": train_set.classes}, best_path)
+            save_checkpoint(
+                {
+                    "model": state,
+                    "epoch": epoch,
+                    "top1": accuracy,
+                    "model_name": "erfnet-encoder",
+                    "classes": train_set.classes,
+                },
+                best_path,
+            )
     all_reduce_sum(torch.zeros(1, device=ctx.device), ctx)  # a last collective: rank 0 has written
     return best_path

@@ -60,7 +60,9 @@ def _read_metadata(path: Path) -> dict:
     if not path.is_file():
         raise FileNotFoundError(f"model file not found: {path}")
     if not zipfile.is_zipfile(path):
-        raise ValueError(f"{path} is not a TorchScript model (not a zip archive: corrupt, or a pickle?)")
+        raise ValueError(
+            f"{path} is not a TorchScript model (not a zip archive: corrupt, or a pickle?)"
+        )
     with zipfile.ZipFile(path) as archive:
         names = archive.namelist()
         if not any("/code/" in n for n in names):
@@ -70,7 +72,9 @@ def _read_metadata(path: Path) -> dict:
             )
         meta_names = [n for n in names if n.endswith("extra/metadata.json")]
         if not meta_names:
-            raise ValueError(f"{path} is TorchScript but was not written by hybridtrav export-model (no metadata)")
+            raise ValueError(
+                f"{path} is TorchScript but was not written by hybridtrav export-model (no metadata)"
+            )
         return json.loads(archive.read(meta_names[0]))
 
 
@@ -86,8 +90,13 @@ class TorchScriptSegmenter:
     """
 
     def __init__(
-        self, path: str | Path, device: str = "cpu", precision: str = "auto",
-        num_threads: int | None = None, optimize: bool = True, warmup: int = 2,
+        self,
+        path: str | Path,
+        device: str = "cpu",
+        precision: str = "auto",
+        num_threads: int | None = None,
+        optimize: bool = True,
+        warmup: int = 2,
     ) -> None:
         import torch
 
@@ -97,11 +106,17 @@ class TorchScriptSegmenter:
         self.path = Path(path)
         meta = _read_metadata(self.path)
         if meta.get("format") != FORMAT:
-            raise ValueError(f"{self.path}: unsupported model format {meta.get('format')!r}, expected {FORMAT!r}")
+            raise ValueError(
+                f"{self.path}: unsupported model format {meta.get('format')!r}, expected {FORMAT!r}"
+            )
         try:
             module = torch.jit.load(str(self.path), map_location="cpu")
-        except Exception as error:  # torch raises RuntimeError with a C++ trace for damaged archives
-            raise ValueError(f"{self.path} could not be loaded as TorchScript: {str(error).splitlines()[0]}") from None
+        except (
+            Exception
+        ) as error:  # torch raises RuntimeError with a C++ trace for damaged archives
+            raise ValueError(
+                f"{self.path} could not be loaded as TorchScript: {str(error).splitlines()[0]}"
+            ) from None
         self.model_name: str = meta["model_name"]
         self.input_size: tuple[int, int] = (int(meta["input_width"]), int(meta["input_height"]))
         self.class_names: list[str] = list(meta["class_names"])
@@ -124,7 +139,9 @@ class TorchScriptSegmenter:
         check_image(image)
         _check_output_size(output_size)
         torch = self._torch
-        out_w, out_h = (int(output_size[0]), int(output_size[1])) if output_size is not None else (0, 0)
+        out_w, out_h = (
+            (int(output_size[0]), int(output_size[1])) if output_size is not None else (0, 0)
+        )
         with torch.inference_mode():
             tensor = torch.from_numpy(np.ascontiguousarray(image)).to(self.device)
             mask = self._module(tensor, out_h, out_w)
@@ -160,7 +177,9 @@ class OracleSegmenter:
         """Start again from the first label."""
         self._next = 0
 
-    def segment(self, image: np.ndarray, output_size: tuple[int, int] | None = None, key: str | None = None) -> np.ndarray:
+    def segment(
+        self, image: np.ndarray, output_size: tuple[int, int] | None = None, key: str | None = None
+    ) -> np.ndarray:
         """The label for this frame (next in order, or by ``key``); see :class:`Segmenter`."""
         check_image(image)
         _check_output_size(output_size)
@@ -170,12 +189,16 @@ class OracleSegmenter:
             path = self._by_stem[key]
         else:
             if self._next >= len(self.labels):
-                raise IndexError(f"OracleSegmenter has no more labels (all {len(self.labels)} used; call reset())")
+                raise IndexError(
+                    f"OracleSegmenter has no more labels (all {len(self.labels)} used; call reset())"
+                )
             path = self.labels[self._next]
             self._next += 1
         label = Image.open(path)
         if label.size != (image.shape[1], image.shape[0]):
-            raise ValueError(f"label {path} is {label.size[0]}x{label.size[1]}, image is {image.shape[1]}x{image.shape[0]}")
+            raise ValueError(
+                f"label {path} is {label.size[0]}x{label.size[1]}, image is {image.shape[1]}x{image.shape[0]}"
+            )
         if output_size is not None and tuple(output_size) != label.size:
             label = label.resize((int(output_size[0]), int(output_size[1])), Image.NEAREST)
         return np.ascontiguousarray(np.asarray(label, dtype=np.uint8))

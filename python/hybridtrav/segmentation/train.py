@@ -20,7 +20,12 @@ import torch
 from torch.utils.data import DataLoader, DistributedSampler
 
 from hybridtrav.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
-from hybridtrav.segmentation.class_weights import DECODER_C, ENCODER_C, count_pixels, erfnet_class_weights
+from hybridtrav.segmentation.class_weights import (
+    DECODER_C,
+    ENCODER_C,
+    count_pixels,
+    erfnet_class_weights,
+)
 from hybridtrav.segmentation.dataset import RellisImageDataset, load_split
 from hybridtrav.segmentation.distributed import DistContext, setup_distributed, teardown_distributed
 from hybridtrav.segmentation.train_config import TrainConfig
@@ -57,21 +62,42 @@ def pixel_counts(dataset: RellisImageDataset, cache: Path | None = None) -> np.n
     counts = count_pixels(dataset.load_train_ids(i) for i in range(len(dataset)))
     if cache is not None:
         tmp = cache.with_suffix(".tmp")
-        tmp.write_text(json.dumps({"pairs": len(dataset), "size": list(dataset.size), "counts": counts.tolist()}))
+        tmp.write_text(
+            json.dumps(
+                {"pairs": len(dataset), "size": list(dataset.size), "counts": counts.tolist()}
+            )
+        )
         tmp.replace(cache)
     return counts
 
 
-def _loaders(cfg: TrainConfig, ctx: DistContext) -> tuple[DataLoader, DataLoader, RellisImageDataset]:
+def _loaders(
+    cfg: TrainConfig, ctx: DistContext
+) -> tuple[DataLoader, DataLoader, RellisImageDataset]:
     size = (cfg.width, cfg.height)
-    train_set = RellisImageDataset(load_split(cfg.data_root, cfg.train_split), size, augment=True, seed=cfg.seed)
+    train_set = RellisImageDataset(
+        load_split(cfg.data_root, cfg.train_split), size, augment=True, seed=cfg.seed
+    )
     val_set = RellisImageDataset(load_split(cfg.data_root, cfg.val_split), size, augment=False)
     # DistributedSampler also in one process: a seeded shuffle that set_epoch makes repeatable.
-    train_sampler = DistributedSampler(train_set, ctx.world_size, ctx.rank, shuffle=True, seed=cfg.seed)
+    train_sampler = DistributedSampler(
+        train_set, ctx.world_size, ctx.rank, shuffle=True, seed=cfg.seed
+    )
     val_sampler = DistributedSampler(val_set, ctx.world_size, ctx.rank, shuffle=False)
-    common = dict(num_workers=cfg.num_workers, pin_memory=ctx.device.type == "cuda",
-                  persistent_workers=cfg.num_workers > 0)
-    train_loader = DataLoader(train_set, cfg.batch_size, sampler=train_sampler, drop_last=len(train_set) > cfg.batch_size, **common)
+    common = dict(
+        num_workers=cfg.num_workers,
+        pin_memory=ctx.device.type == "cuda",
+        persistent_workers=cfg.num_workers > 0,
+    )
+    # Drop a last short batch (BatchNorm on one image is poor) unless it is the only one.
+    per_rank = len(train_sampler)
+    train_loader = DataLoader(
+        train_set,
+        cfg.batch_size,
+        sampler=train_sampler,
+        drop_last=per_rank > cfg.batch_size,
+        **common,
+    )
     val_loader = DataLoader(val_set, cfg.batch_size, sampler=val_sampler, **common)
     return train_loader, val_loader, train_set
 
@@ -80,7 +106,9 @@ def _class_weights(cfg: TrainConfig, ctx: DistContext, train_set: RellisImageDat
     """Pixel counts computed on rank 0 and broadcast, so all ranks use identical weights."""
     counts = torch.zeros(NUM_TRAIN_CLASSES, dtype=torch.float64)
     if ctx.is_main:
-        counts = torch.as_tensor(pixel_counts(train_set, cfg.out_dir / "pixel_counts.json"), dtype=torch.float64)
+        counts = torch.as_tensor(
+            pixel_counts(train_set, cfg.out_dir / "pixel_counts.json"), dtype=torch.float64
+        )
     if ctx.distributed:
         import torch.distributed as dist
 
@@ -101,21 +129,42 @@ def train(cfg: TrainConfig) -> dict[str, Path]:
             return {"pretrain": pretrain_encoder(cfg, ctx, log)}
         train_loader, val_loader, train_set = _loaders(cfg, ctx)
         counts = _class_weights(cfg, ctx, train_set)
-        log.info("run %s on %s (world size %d): %s", cfg.model, ctx.device, ctx.world_size, cfg.to_record())
+        log.info(
+            "run %s on %s (world size %d): %s",
+            cfg.model,
+            ctx.device,
+            ctx.world_size,
+            cfg.to_record(),
+        )
         log.info("training pixels per train id: %s", counts.astype(np.int64).tolist())
         stages: list[StageSpec] = []
         if cfg.model == "gscnn":
             stages.append(StageSpec("gscnn", encoder_only=False, c=DECODER_C, init_encoder=None))
         else:
             if cfg.stage in ("both", "encoder"):
-                stages.append(StageSpec("encoder", encoder_only=True, c=ENCODER_C, init_encoder=cfg.encoder_weights))
+                stages.append(
+                    StageSpec(
+                        "encoder", encoder_only=True, c=ENCODER_C, init_encoder=cfg.encoder_weights
+                    )
+                )
             if cfg.stage in ("both", "decoder"):
-                init = cfg.out_dir / "encoder" / "best.pt" if cfg.stage == "both" else cfg.encoder_weights
-                stages.append(StageSpec("decoder", encoder_only=False, c=DECODER_C, init_encoder=init))
+                init = (
+                    cfg.out_dir / "encoder" / "best.pt"
+                    if cfg.stage == "both"
+                    else cfg.encoder_weights
+                )
+                stages.append(
+                    StageSpec("decoder", encoder_only=False, c=DECODER_C, init_encoder=init)
+                )
         results: dict[str, Path] = {}
         for spec in stages:
             weights = torch.as_tensor(erfnet_class_weights(counts, spec.c, IGNORE_TRAIN_ID))
-            log.info("stage %s: class weights (c=%.2f) %s", spec.name, spec.c, [round(float(w), 3) for w in weights])
+            log.info(
+                "stage %s: class weights (c=%.2f) %s",
+                spec.name,
+                spec.c,
+                [round(float(w), 3) for w in weights],
+            )
             results[spec.name] = run_stage(cfg, ctx, spec, weights, train_loader, val_loader, log)
         return results
     finally:

@@ -54,9 +54,13 @@ class TrainConfig:
         if self.stage not in STAGES:
             raise ValueError(f"stage must be one of {STAGES}, got {self.stage!r}")
         if self.model == "gscnn" and self.stage not in ("both", "decoder"):
-            raise ValueError(f"Gated-SCNN trains in a single stage; stage {self.stage!r} is ERFNet-only")
+            raise ValueError(
+                f"Gated-SCNN trains in a single stage; stage {self.stage!r} is ERFNet-only"
+            )
         if self.width % 8 or self.height % 8 or self.width <= 0 or self.height <= 0:
-            raise ValueError(f"width and height must be positive multiples of 8, got {self.width}x{self.height}")
+            raise ValueError(
+                f"width and height must be positive multiples of 8, got {self.width}x{self.height}"
+            )
         for name in ("epochs", "batch_size"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}")

@@ -20,7 +20,12 @@ from torch.nn import functional as F
 from torch.utils.data import DataLoader
 
 from hybridtrav.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
-from hybridtrav.segmentation.checkpoint import bare_state_dict, load_checkpoint, load_encoder_weights, save_checkpoint
+from hybridtrav.segmentation.checkpoint import (
+    bare_state_dict,
+    load_checkpoint,
+    load_encoder_weights,
+    save_checkpoint,
+)
 from hybridtrav.segmentation.distributed import DistContext, all_reduce_sum
 from hybridtrav.segmentation.gscnn_loss import DualTaskLoss
 from hybridtrav.segmentation.metrics import confusion_matrix, iou_from_confusion
@@ -42,8 +47,13 @@ class StageSpec:
 
 def _progress(enabled: bool) -> Progress:
     return Progress(
-        TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(), TextColumn("{task.fields[info]}"),
-        TimeRemainingColumn(), disable=not enabled, transient=True,
+        TextColumn("{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("{task.fields[info]}"),
+        TimeRemainingColumn(),
+        disable=not enabled,
+        transient=True,
     )
 
 
@@ -52,7 +62,9 @@ def _logits(output: torch.Tensor | tuple[torch.Tensor, torch.Tensor]) -> torch.T
 
 
 @torch.no_grad()
-def validate(model: nn.Module, loader: DataLoader, ctx: DistContext, encoder_only: bool) -> torch.Tensor:
+def validate(
+    model: nn.Module, loader: DataLoader, ctx: DistContext, encoder_only: bool
+) -> torch.Tensor:
     """Confusion matrix (summed over processes) of ``model`` on ``loader``."""
     model.eval()
     conf = torch.zeros(NUM_TRAIN_CLASSES, NUM_TRAIN_CLASSES, dtype=torch.int64, device=ctx.device)
@@ -65,7 +77,9 @@ def validate(model: nn.Module, loader: DataLoader, ctx: DistContext, encoder_onl
     return all_reduce_sum(conf, ctx).cpu()
 
 
-def _prepare_model(cfg: TrainConfig, ctx: DistContext, spec: StageSpec, log: logging.Logger) -> nn.Module:
+def _prepare_model(
+    cfg: TrainConfig, ctx: DistContext, spec: StageSpec, log: logging.Logger
+) -> nn.Module:
     model = build_model(cfg.model, NUM_TRAIN_CLASSES, encoder_only=spec.encoder_only)
     if spec.init_encoder is not None:
         count = load_encoder_weights(model, spec.init_encoder)
@@ -86,16 +100,25 @@ def _prepare_model(cfg: TrainConfig, ctx: DistContext, spec: StageSpec, log: log
 
 
 def run_stage(
-    cfg: TrainConfig, ctx: DistContext, spec: StageSpec, class_weights: torch.Tensor,
-    train_loader: DataLoader, val_loader: DataLoader, log: logging.Logger,
+    cfg: TrainConfig,
+    ctx: DistContext,
+    spec: StageSpec,
+    class_weights: torch.Tensor,
+    train_loader: DataLoader,
+    val_loader: DataLoader,
+    log: logging.Logger,
 ) -> Path:
     """Train one stage for ``cfg.epochs`` epochs; return the path of its best weights."""
     stage_dir = cfg.out_dir / spec.name
     last_path, best_path = stage_dir / "last.pt", stage_dir / "best.pt"
     model = _prepare_model(cfg, ctx, spec, log)
     params = [p for p in model.parameters() if p.requires_grad]
-    optimizer = torch.optim.Adam(params, lr=cfg.lr, betas=(0.9, 0.999), eps=1e-8, weight_decay=cfg.weight_decay)
-    scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(optimizer, mode="max", factor=0.5, patience=cfg.plateau_patience)
+    optimizer = torch.optim.Adam(
+        params, lr=cfg.lr, betas=(0.9, 0.999), eps=1e-8, weight_decay=cfg.weight_decay
+    )
+    scheduler = torch.optim.lr_scheduler.ReduceLROnPlateau(
+        optimizer, mode="max", factor=0.5, patience=cfg.plateau_patience
+    )
     weights = class_weights.to(ctx.device, torch.float32)
     dual_loss = DualTaskLoss(weights).to(ctx.device) if cfg.model == "gscnn" else None
     start_epoch, best = 0, -math.inf
@@ -105,27 +128,42 @@ def run_stage(
         optimizer.load_state_dict(state["optimizer"])
         scheduler.load_state_dict(state["scheduler"])
         start_epoch, best = int(state["epoch"]) + 1, float(state["best_miou"])
-        log.info("stage %s: resumed from %s at epoch %d (best mIoU %.4f)", spec.name, last_path, start_epoch, best)
+        log.info(
+            "stage %s: resumed from %s at epoch %d (best mIoU %.4f)",
+            spec.name,
+            last_path,
+            start_epoch,
+            best,
+        )
     sampler = train_loader.sampler
     for epoch in range(start_epoch, cfg.epochs):
         model.train()
         sampler.set_epoch(epoch)
         train_loader.dataset.set_epoch(epoch)
         total, batches = 0.0, 0
-        n_batches = len(train_loader) if cfg.max_batches is None else min(cfg.max_batches, len(train_loader))
+        n_batches = (
+            len(train_loader)
+            if cfg.max_batches is None
+            else min(cfg.max_batches, len(train_loader))
+        )
         with _progress(cfg.progress and ctx.is_main) as bar:
             task = bar.add_task(f"{spec.name} {epoch + 1}/{cfg.epochs}", total=n_batches, info="")
             for images, labels in train_loader:
                 if batches >= n_batches:
                     break
-                images, labels = images.to(ctx.device, non_blocking=True), labels.to(ctx.device, non_blocking=True)
+                images, labels = (
+                    images.to(ctx.device, non_blocking=True),
+                    labels.to(ctx.device, non_blocking=True),
+                )
                 if spec.encoder_only:
                     labels = downscale_label(labels)
                 output = model(images)
                 if dual_loss is not None:
                     loss, _ = dual_loss(output[0], output[1], labels)
                 else:
-                    loss = F.cross_entropy(output, labels, weight=weights, ignore_index=IGNORE_TRAIN_ID)
+                    loss = F.cross_entropy(
+                        output, labels, weight=weights, ignore_index=IGNORE_TRAIN_ID
+                    )
                 if not torch.isfinite(loss):  # a batch whose pixels are all void: nothing to learn
                     batches += 1
                     continue
@@ -142,18 +180,42 @@ def run_stage(
         best = max(best, score)
         log.info(
             "stage %s epoch %d/%d: train loss %.4f, val mIoU(18) %.4f, mIoU(19) %.4f, acc %.4f, lr %.2e%s",
-            spec.name, epoch + 1, cfg.epochs, total / max(batches, 1), score, result.miou_19,
-            result.pixel_accuracy, optimizer.param_groups[0]["lr"], " (best)" if improved else "",
+            spec.name,
+            epoch + 1,
+            cfg.epochs,
+            total / max(batches, 1),
+            score,
+            result.miou_19,
+            result.pixel_accuracy,
+            optimizer.param_groups[0]["lr"],
+            " (best)" if improved else "",
         )
         if ctx.is_main:
             weights_only = bare_state_dict(model)
-            meta = {"model_name": cfg.model, "num_classes": NUM_TRAIN_CLASSES, "encoder_only": spec.encoder_only,
-                    "width": cfg.width, "height": cfg.height, "stage": spec.name}
+            meta = {
+                "model_name": cfg.model,
+                "num_classes": NUM_TRAIN_CLASSES,
+                "encoder_only": spec.encoder_only,
+                "width": cfg.width,
+                "height": cfg.height,
+                "stage": spec.name,
+            }
             if improved:
-                save_checkpoint({"model": weights_only, "epoch": epoch, "miou": score, **meta}, best_path)
-            save_checkpoint({"model": weights_only, "optimizer": optimizer.state_dict(),
-                             "scheduler": scheduler.state_dict(), "epoch": epoch, "best_miou": best,
-                             "config": cfg.to_record(), **meta}, last_path)
+                save_checkpoint(
+                    {"model": weights_only, "epoch": epoch, "miou": score, **meta}, best_path
+                )
+            save_checkpoint(
+                {
+                    "model": weights_only,
+                    "optimizer": optimizer.state_dict(),
+                    "scheduler": scheduler.state_dict(),
+                    "epoch": epoch,
+                    "best_miou": best,
+                    "config": cfg.to_record(),
+                    **meta,
+                },
+                last_path,
+            )
     if ctx.distributed:
         torch.distributed.barrier()
     return best_path

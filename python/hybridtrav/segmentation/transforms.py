@@ -18,7 +18,9 @@ from hybridtrav.ontology import IGNORE_TRAIN_ID
 __all__ = ["resize_pair", "augment_pair", "image_to_tensor", "downscale_label"]
 
 
-def resize_pair(image: Image.Image, label: Image.Image, size: tuple[int, int]) -> tuple[Image.Image, Image.Image]:
+def resize_pair(
+    image: Image.Image, label: Image.Image, size: tuple[int, int]
+) -> tuple[Image.Image, Image.Image]:
     """Resize an RGB image (bilinear) and its id label (nearest) to ``size`` = (width, height)."""
     width, height = size
     if width % 8 or height % 8:
