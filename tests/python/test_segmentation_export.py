@@ -193,3 +193,27 @@ def test_oracle_returns_labels_in_order_or_by_key(rellis_sample_dir, sample, tmp
         oracle.segment(np.zeros((400, 640, 3), np.uint8), key=STEM)
     with pytest.raises(KeyError):
         oracle.segment(image, key="nope")
+
+
+def test_exported_file_runs_in_a_process_without_hybridtrav(trained_model, tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, torch\n"
+        "assert 'hybridtrav' not in sys.modules\n"
+        "m = torch.jit.load(sys.argv[1])\n"
+        "out = m(torch.zeros(120, 192, 3, dtype=torch.uint8))\n"
+        "print(tuple(out.shape), out.dtype, m.model_name, m.class_names[16])\n"
+    )
+    env = {"PATH": "/usr/bin:/bin", "PYTHONNOUSERSITE": "1"}
+    done = subprocess.run(
+        [sys.executable, "-c", code, str(trained_model[1])],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    assert done.stdout.split("\n")[-2] == "(120, 192) torch.uint8 erfnet puddle"
