@@ -25,6 +25,13 @@ def bare_state_dict(model: nn.Module) -> dict[str, torch.Tensor]:
     return {k: v.detach().cpu() for k, v in inner.state_dict().items()}
 
 
+def _default_permissions(path: str | Path) -> None:
+    """Give a mkstemp file (created 0600) the mode a plain ``open`` would: 0666 minus the umask."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(path, 0o666 & ~umask)
+
+
 def save_checkpoint(payload: dict[str, Any], path: Path) -> None:
     """Write ``payload`` to ``path`` through a temporary file in the same folder and a rename."""
     path = Path(path)
@@ -33,6 +40,7 @@ def save_checkpoint(payload: dict[str, Any], path: Path) -> None:
     os.close(fd)
     try:
         torch.save(payload, tmp)
+        _default_permissions(tmp)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

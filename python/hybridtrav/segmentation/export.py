@@ -26,7 +26,7 @@ from torch import nn
 from torch.nn import functional as F
 
 from hybridtrav.ontology import NUM_TRAIN_CLASSES, train_to_raw
-from hybridtrav.segmentation.checkpoint import load_checkpoint
+from hybridtrav.segmentation.checkpoint import _default_permissions, load_checkpoint
 from hybridtrav.segmentation.metrics import TRAIN_CLASS_NAMES
 from hybridtrav.segmentation.train_config import build_model
 
@@ -132,6 +132,7 @@ def export_module(
             scripted, tmp, _extra_files={"metadata.json": json.dumps(_metadata(wrapper))}
         )
         torch.jit.load(tmp)  # the file must load on its own before it replaces anything
+        _default_permissions(tmp)
         os.replace(tmp, output)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
