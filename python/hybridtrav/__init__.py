@@ -30,6 +30,10 @@ _LAZY_EXPORTS: dict[str, str] = {
     "cost_from_traversability": "hybridtrav.bellone_traversability",
     "unevenness_point_descriptor": "hybridtrav.bellone_traversability",
     "FootprintChecker": "hybridtrav.footprint_check",
+    "ERFNet": "hybridtrav.segmentation",
+    "Segmenter": "hybridtrav.segmentation",
+    "TorchScriptSegmenter": "hybridtrav.segmentation",
+    "OracleSegmenter": "hybridtrav.segmentation",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]

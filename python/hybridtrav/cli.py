@@ -48,3 +48,8 @@ app.command("demo")(smoke_command)
 from hybridtrav.sim.cli import sim_command  # noqa: E402
 
 app.command("sim")(sim_command)
+from hybridtrav.segmentation.cli import evaluate_command, export_model_command, train_command  # noqa: E402
+
+app.command("train")(train_command)
+app.command("evaluate")(evaluate_command)
+app.command("export-model")(export_model_command)
