@@ -42,9 +42,11 @@ def main(
 
 
 # Commands, one line each (see the module named for what each does).
-from hybridtrav.smoke import smoke_command  # noqa: E402  (replaced by the pipeline demo)
+from hybridtrav.commands import demo_command, dump_config_command, run_command  # noqa: E402
 
-app.command("demo")(smoke_command)
+app.command("demo")(demo_command)
+app.command("run")(run_command)
+app.command("dump-config")(dump_config_command)
 from hybridtrav.sim.cli import sim_command  # noqa: E402
 
 app.command("sim")(sim_command)

@@ -66,6 +66,8 @@ class OutputSettings(_Section):
     occupied_thresh: float = Field(0.65, gt=0.0, lt=1.0)
     free_thresh: float = Field(0.196, gt=0.0, lt=1.0)
     bags: list[Literal["ros1", "ros2"]] = ["ros1", "ros2"]
+    bag_every: int = Field(5, ge=1, description="write every n-th frame's map into the bags (and the last)")
+    bag_layers: list[str] = ["elevation", "geometric_cost", "semantic_cost", "fused_cost"]
     pictures: bool = True
     animation: bool = True
     rerun: bool = False

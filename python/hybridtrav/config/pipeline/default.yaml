@@ -1,7 +1,10 @@
 # hybridtrav pipeline defaults. Every value here can be changed in a user file (`hybridtrav run
 # --config my.yaml`) or by an environment variable HYBRIDTRAV_<SECTION>__<FIELD>=value.
 robot: warthog            # geometry preset from config/robots/<name>.yaml (critical values, footprint)
-mapper: {}                # ElevationMapper settings; empty = config/mapper.yaml defaults
+mapper:                   # ElevationMapper settings on top of config/mapper.yaml
+  preprocessing:
+    max_height: 0.45      # m above the LIDAR: a 1.5 m tall robot with its LIDAR at 1.05 m drives under
+                          # anything higher (tree canopies), so it must not become a wall in the 2.5D map
 geometry: {}              # overrides on top of the robot preset
 projection: {}            # SemanticProjector settings; empty = config/projection/default.yaml
 semantic_costs: null      # per-class cost YAML; null = config/semantic_costs.yaml
@@ -24,6 +27,8 @@ outputs:
   occupied_thresh: 0.65
   free_thresh: 0.196
   bags: [ros1, ros2]      # cost-map bags to write
+  bag_every: 5            # every n-th frame's map goes into the bags (and the last frame's)
+  bag_layers: [elevation, geometric_cost, semantic_cost, fused_cost]  # grid_map_msgs/GridMap layers
   pictures: true          # one Fig. 4 style picture per frame
   animation: true         # GIF of the drive
   rerun: false            # .rrd recording (needs the rerun extra)
