@@ -39,6 +39,13 @@ class GroundTruth:
                        origin=(float(data["origin"][0]), float(data["origin"][1])),
                        resolution=float(data["resolution"]))
 
+    def class_id_obstacle(self) -> np.ndarray:
+        """Nodes whose true class is lethal by the cost table (obstacles), whatever the geometry."""
+        from hybridtrav.semantic_costs import default_cost_table
+
+        lookup = default_cost_table().cost_lookup()
+        return lookup[self.class_id] >= 1.0
+
     def sample(self, raster: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Nearest-node values of ``raster`` at positions (x, y)."""
         col = np.clip(np.rint((x - self.origin[0]) / self.resolution).astype(int), 0, raster.shape[1] - 1)
