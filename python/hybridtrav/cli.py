@@ -42,11 +42,12 @@ def main(
 
 
 # Commands, one line each (see the module named for what each does).
-from hybridtrav.commands import demo_command, dump_config_command, run_command  # noqa: E402
+from hybridtrav.commands import demo_command, dump_config_command, plan_command, run_command  # noqa: E402
 
 app.command("demo")(demo_command)
 app.command("run")(run_command)
 app.command("dump-config")(dump_config_command)
+app.command("plan")(plan_command)
 from hybridtrav.sim.cli import sim_command  # noqa: E402
 
 app.command("sim")(sim_command)

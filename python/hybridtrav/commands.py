@@ -146,3 +146,37 @@ def dump_config_command(
     except (ValueError, KeyError) as error:
         _fail(str(error))
     typer.echo(yaml.safe_dump(json.loads(loaded.model_dump_json()), sort_keys=False))
+
+
+def plan_command(
+    layers: Path = typer.Argument(..., help="A layers.npz written by `run` or `demo`."),
+    start: str = typer.Option(..., help="Start position 'x,y' in metres (map frame)."),
+    goal: str = typer.Option(..., help="Goal position 'x,y' in metres."),
+    out: Path = typer.Option(Path("out/plan.png"), help="Picture of the cost map with the path."),
+    layer: str = typer.Option("fused_cost", help="Cost layer to plan on."),
+    config: Optional[Path] = typer.Option(None, help="Pipeline YAML (planner and robot settings)."),
+) -> None:
+    """Plan a terrain-aware A* path on a saved cost map and draw it."""
+    from hybridtrav.io.figures import render_frame
+    from hybridtrav.io.npz import load_grid_npz
+    from hybridtrav.outputs import cost_view
+    from hybridtrav.pipeline_config import load_pipeline_config
+    from hybridtrav.pipeline_parts import make_footprint_checker
+    from hybridtrav.planning import PlannerConfig
+    from hybridtrav.planning_goal import plan_on_grid
+
+    try:
+        sx, sy = (float(v) for v in start.split(","))
+        gx, gy = (float(v) for v in goal.split(","))
+        settings = load_pipeline_config(config)
+        grid = load_grid_npz(layers).grid
+        goal_cell = grid.index_of(gx, gy)
+        path = plan_on_grid(grid, (sx, sy), goal_cell, PlannerConfig(**settings.planner.model_dump()),
+                            make_footprint_checker(settings), layer=layer)
+    except (ValueError, KeyError, FileNotFoundError) as error:
+        _fail(str(error))
+    if path is None:
+        _fail(f"no drivable path from ({sx}, {sy}) to ({gx}, {gy}) on layer {layer}")
+    out.parent.mkdir(parents=True, exist_ok=True)
+    render_frame(out, cost_view(grid, layer), path_xy=path.positions, goal_xy=(gx, gy), title="planned path")
+    typer.echo(f"path: {len(path.cells)} cells, {path.length:.1f} m, cost {path.cost:.1f}; picture {out}")
