@@ -39,6 +39,9 @@ names = zipfile.ZipFile(sys.argv[1]).namelist()
 stray = [n for n in names if not (n.startswith("hybridtrav/") or ".dist-info/" in n)]
 assert not stray, f"wheel holds files outside the package: {stray[:10]}"
 assert any(n.startswith("hybridtrav/_core") for n in names), "wheel lacks the _core module"
+for data in ("hybridtrav/config/pipeline/default.yaml", "hybridtrav/config/semantic_costs.yaml",
+             "hybridtrav/config/robots/warthog.yaml", "hybridtrav/models/erfnet_demo.pt"):
+    assert data in names, f"wheel lacks the package data file {data}"
 print(f"wheel ok: {len(names)} files, all under hybridtrav/")
 PY
 venv/bin/python -m pip install -q --force-reinstall --no-deps "$wheel"
