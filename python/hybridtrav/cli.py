@@ -45,3 +45,6 @@ def main(
 from hybridtrav.smoke import smoke_command  # noqa: E402  (replaced by the pipeline demo)
 
 app.command("demo")(smoke_command)
+from hybridtrav.ros.command import CONTEXT as _ROS_CONTEXT, ros_node_command  # noqa: E402
+
+app.command("ros-node", context_settings=_ROS_CONTEXT)(ros_node_command)
