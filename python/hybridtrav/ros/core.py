@@ -107,6 +107,8 @@ class NodeCore:
 
     def _drop(self, kind: str, message: str) -> None:
         self._warnings.warn(kind, self._count(kind), message)
+        if self.live is None:  # replay: every input's fate is reported at once
+            self.publish_stats()
 
     # --- poses -----------------------------------------------------------------------------------
     def on_pose(self, message: Any) -> None:
