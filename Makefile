@@ -11,7 +11,10 @@ BUILD_TYPE    ?= Release
 JOBS          ?= $(shell nproc)
 TORCH_VERSION ?= 2.13.0
 APT_PACKAGES  := build-essential cmake ninja-build pkg-config python3-dev python3-venv \
-                 libeigen3-dev libpcl-dev libopencv-dev libgtest-dev pybind11-dev
+                 libeigen3-dev libpcl-dev libopencv-dev libgtest-dev pybind11-dev \
+                 python3-rospy python3-rosmaster python3-rosgraph python3-roslaunch rosout \
+                 python3-std-msgs python3-sensor-msgs python3-nav-msgs python3-geometry-msgs \
+                 python3-tf2-ros python3-tf2-msgs
 DEMO_OUT      ?= out/demo
 
 .PHONY: help deps venv build test test-cpp test-sanitizers test-python test-consumer test-package bench demo clean
