@@ -153,7 +153,7 @@ def offline_pipeline():
 def assert_same_map(received, result) -> None:
     expected = rm.grid_to_occupancy_grid(F, result.grid, "fused_cost", "map", result.stamp)
     assert (received.info.width, received.info.height) == (expected.info.width, expected.info.height)
-    assert received.info.resolution == expected.info.resolution
+    assert np.float32(received.info.resolution) == np.float32(expected.info.resolution)  # float32 on the wire
     assert received.info.origin.position == expected.info.origin.position
     got, want = np.asarray(received.data, np.int8), np.asarray(expected.data, np.int8)
     differ = np.flatnonzero(got != want)
@@ -187,7 +187,11 @@ def test_replay_node_publishes_the_offline_pipeline_map_for_every_frame(master):
             frame = Frame(T_map_lidar=rm.transform_to_matrix(tf.transforms[0].transform), stamp=stamp,
                           points=rm.pointcloud2_to_points(cloud).xyz, image=rgb, labels=label_image(),
                           camera=CameraCalibration(K, np.zeros(5), W, H, T_CAMERA_LIDAR), index=k)
-            assert_same_map(received, pipeline.process(frame))
+            result = pipeline.process(frame)
+            assert_same_map(received, result)
+        # the comparison covered both halves of the fusion: grass cells from the label images and the box
+        assert np.count_nonzero(np.isfinite(result.grid["semantic_cost"])) > 100
+        assert np.count_nonzero(np.asarray(received.data, np.int8) == rm.LETHAL) > 10
         assert listener.count("clouds_mapped") == len(DRIVE) and listener.count("stale_clouds") == 0
     finally:
         listener.close()
@@ -201,7 +205,7 @@ def test_live_node_with_odometry_drops_bad_inputs_counts_them_and_stops_on_sigin
         "mode": "live", "pose_source": "odometry", "pose_topic": "/odom", "lidar_frame": "lidar",
         "T_body_lidar": T_body_lidar.reshape(-1).tolist(), "transform_timeout": 1.0, "stats_period": 0.1,
         "generation_period": 0.05, "config_overrides": PIPELINE_SETTINGS,
-    }, pythonpath=PYTHONPATH)
+    }, pythonpath=PYTHONPATH, via_cli=True)  # started as `hybridtrav ros-node`
     listener = Listener(node)
     pubs = publishers({"odom": ("/odom", Odometry), "cloud": ("/points", PointCloud2), "image": ("/camera/image_raw", Image),
                        "info": ("/camera/camera_info", CameraInfo), "labels": ("/camera/labels", Image)})

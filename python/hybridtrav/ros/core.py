@@ -60,6 +60,7 @@ class NodeCore:
         self.params, self.pipeline, self.factory = params, pipeline, factory
         self._publish, self._lookup = publish, lookup_transform
         self.counts: dict[str, int] = {}
+        self._counts_lock = threading.Lock()  # counters are bumped from every callback thread
         self._warnings = _Warnings()
         self._lock = threading.Lock()  # replay mode: one pipeline step at a time, in arrival order
         self._poses = PoseHistory(params.pose_history) if params.pose_source != "tf" else None
@@ -90,7 +91,8 @@ class NodeCore:
 
     def stats(self) -> dict[str, float]:
         """Every counter of the node and of the live pipeline (drops by cause, maps published)."""
-        stats: dict[str, float] = dict(sorted(self.counts.items()))
+        with self._counts_lock:
+            stats: dict[str, float] = dict(sorted(self.counts.items()))
         if self.live is not None:
             live = self.live.stats
             stats.update(dropped_clouds=live.dropped_clouds, dropped_images=live.dropped_images,
@@ -101,12 +103,14 @@ class NodeCore:
     def publish_stats(self) -> None:
         self._publish("stats", lambda: self.factory.make("std_msgs/msg/String", data=json.dumps(self.stats())))
 
-    def _count(self, kind: str) -> int:
-        self.counts[kind] = self.counts.get(kind, 0) + 1
-        return self.counts[kind]
+    def count(self, kind: str) -> int:
+        """Add one to counter `kind`; returns its new value."""
+        with self._counts_lock:
+            self.counts[kind] = self.counts.get(kind, 0) + 1
+            return self.counts[kind]
 
     def _drop(self, kind: str, message: str) -> None:
-        self._warnings.warn(kind, self._count(kind), message)
+        self._warnings.warn(kind, self.count(kind), message)
         if self.live is None:  # replay: every input's fate is reported at once
             self.publish_stats()
 
@@ -139,7 +143,7 @@ class NodeCore:
     # --- clouds ----------------------------------------------------------------------------------
     def on_cloud(self, message: Any) -> None:
         """A PointCloud2: a mapping Frame (live: queued; replay: mapped and a map generated)."""
-        self._count("clouds_received")
+        self.count("clouds_received")
         stamp = rm.header_stamp(message)
         if stamp <= self._last_cloud_stamp or stamp < self._newest_cloud_stamp - self.params.max_lag:
             return self._drop("stale_clouds", f"cloud at t={stamp:.3f} s is not newer than the last "
@@ -160,13 +164,13 @@ class NodeCore:
             return
         with self._lock:
             self.pipeline.map_step(frame)
-            self._count("clouds_mapped")
+            self.count("clouds_mapped")
             self._on_map(self.pipeline.generate())
 
     def _on_map(self, result: Any) -> None:
         publish_result(self.factory, self._publish, result, self.params.cost_layer, self.params.map_frame,
                        self._camera_frame or "camera")
-        self._count("maps_published")
+        self.count("maps_published")
         if self.live is None:
             self.publish_stats()
 
@@ -187,7 +191,7 @@ class NodeCore:
         self._image_arrived("labels", message, rm.image_to_numpy)
 
     def _image_arrived(self, kind: str, message: Any, convert: Callable[[Any], np.ndarray]) -> None:
-        self._count(f"{kind}s_received" if kind == "image" else "labels_received")
+        self.count(f"{kind}s_received" if kind == "image" else "labels_received")
         stamp = rm.header_stamp(message)
         try:
             pixels = convert(message)
@@ -242,5 +246,5 @@ class NodeCore:
             return
         with self._lock:
             self.pipeline.segment_step(frame)
-            self._count("images_segmented")
+            self.count("images_segmented")
             self.publish_stats()

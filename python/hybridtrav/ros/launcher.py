@@ -93,9 +93,11 @@ class RosMaster:
 
 
 class NodeProcess:
-    """`python -m hybridtrav.ros __name:=<name>` with private parameters, against `master`."""
+    """`python -m hybridtrav.ros __name:=<name>` (or `python -m hybridtrav ros-node ...` with
+    `via_cli`) with private parameters, against `master`."""
 
-    def __init__(self, master: RosMaster, name: str, params: dict[str, Any], pythonpath: Optional[str] = None):
+    def __init__(self, master: RosMaster, name: str, params: dict[str, Any], pythonpath: Optional[str] = None,
+                 via_cli: bool = False):
         self.master, self.name = master, name
         master.set_params(f"/{name}", params)
         env = dict(master.env)
@@ -103,7 +105,8 @@ class NodeProcess:
             env["PYTHONPATH"] = pythonpath + os.pathsep + env.get("PYTHONPATH", "")
         self.log_path = master.home / f"{name}.log"
         self._log = open(self.log_path, "wb")
-        self.process = subprocess.Popen([sys.executable, "-m", "hybridtrav.ros", f"__name:={name}"], env=env,
+        entry = ["hybridtrav", "ros-node"] if via_cli else ["hybridtrav.ros"]
+        self.process = subprocess.Popen([sys.executable, "-m", *entry, f"__name:={name}"], env=env,
                                         stdout=self._log, stderr=subprocess.STDOUT)
 
     def topic(self, output: str) -> str:
@@ -111,7 +114,9 @@ class NodeProcess:
         return f"/{self.name}/{output}"
 
     def log(self) -> str:
-        self._log.flush()
+        """Everything the node printed so far."""
+        if not self._log.closed:
+            self._log.flush()
         return self.log_path.read_text(errors="replace")
 
     def alive(self) -> bool:

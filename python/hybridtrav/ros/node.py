@@ -114,7 +114,7 @@ class CostMapNode:
             try:
                 callback(message)
             except Exception:
-                self.core._count("callback_errors")
+                self.core.count("callback_errors")
                 log.exception("hybridtrav node: a %s message could not be handled", type(message).__name__)
 
         return guarded
