@@ -16,15 +16,15 @@ import pytest
 
 pytest.importorskip("rosbags", reason="the rosbags package (bags extra) builds the test messages")
 
-from hybridtrav.io import ros_messages as rm  # noqa: E402
-from hybridtrav.io.ros_geometry import StampedTransform  # noqa: E402
-from hybridtrav.io.ros_types import factory_for  # noqa: E402
-from hybridtrav.io.transform_buffer import TransformError  # noqa: E402
-from hybridtrav.pipeline import PipelineResult  # noqa: E402
-from hybridtrav.pipeline_config import PipelineConfig  # noqa: E402
-from hybridtrav.ros.core import NodeCore  # noqa: E402
-from hybridtrav.ros.params import NodeParams, read_node_params  # noqa: E402
-from hybridtrav.ros.pose_history import PoseHistory  # noqa: E402
+from hybridtrav.io import ros_messages as rm
+from hybridtrav.io.ros_geometry import StampedTransform
+from hybridtrav.io.ros_types import factory_for
+from hybridtrav.io.transform_buffer import TransformError
+from hybridtrav.pipeline import PipelineResult
+from hybridtrav.pipeline_config import PipelineConfig
+from hybridtrav.ros.core import NodeCore
+from hybridtrav.ros.params import NodeParams, read_node_params
+from hybridtrav.ros.pose_history import PoseHistory
 
 F = factory_for(ros1=True)
 K = np.array([[50.0, 0.0, 16.0], [0.0, 50.0, 12.0], [0.0, 0.0, 1.0]])
@@ -65,7 +65,12 @@ class FakePipeline:
         cost = np.array([[np.nan, 0.0, 0.25, 1.0]] * 4, np.float32)
         grid["fused_cost"] = cost
         mask = np.full((6, 8), 3, np.uint8) if self.segmented else None
-        return PipelineResult(grid=grid, stamp=self.mapped[-1].stamp, T_map_lidar=self.mapped[-1].T_map_lidar, mask=mask)
+        return PipelineResult(
+            grid=grid,
+            stamp=self.mapped[-1].stamp,
+            T_map_lidar=self.mapped[-1].T_map_lidar,
+            mask=mask,
+        )
 
 
 class FakeTf:
@@ -88,8 +93,13 @@ class FakeTf:
 def make_core(kind="oracle", **params):
     outputs: list[tuple[str, object]] = []
     pipeline, tf = FakePipeline(kind, params.pop("live", None)), FakeTf()
-    core = NodeCore(NodeParams(mode=params.pop("mode", "replay"), **params), pipeline, F,
-                    lambda name, build: outputs.append((name, build())), tf)
+    core = NodeCore(
+        NodeParams(mode=params.pop("mode", "replay"), **params),
+        pipeline,
+        F,
+        lambda name, build: outputs.append((name, build())),
+        tf,
+    )
     return core, pipeline, tf, outputs
 
 
@@ -99,7 +109,9 @@ def cloud(stamp: float, frame: str = "lidar"):
 
 
 def image(stamp: float, width: int = 32, height: int = 24, value: int = 7):
-    return rm.numpy_to_image(F, np.full((height, width, 3), value, np.uint8), "rgb8", "camera", stamp)
+    return rm.numpy_to_image(
+        F, np.full((height, width, 3), value, np.uint8), "rgb8", "camera", stamp
+    )
 
 
 def labels(stamp: float, width: int = 32, height: int = 24):
@@ -131,11 +143,15 @@ def test_cloud_becomes_a_posed_frame_and_a_published_cost_map():
     (costs,) = named(outputs, "cost_cloud")
     assert costs.width == 12  # the 4 unknown-cost cells are left out
     stats = json.loads(named(outputs, "stats")[-1].data)
-    assert stats["clouds_mapped"] == 1 and stats["maps_published"] == 1 and stats["last_cloud_stamp"] == 1.0
+    assert (
+        stats["clouds_mapped"] == 1
+        and stats["maps_published"] == 1
+        and stats["last_cloud_stamp"] == 1.0
+    )
 
 
 def test_out_of_order_late_and_unposed_clouds_are_dropped_and_counted():
-    core, pipeline, tf, outputs = make_core(max_lag=1.0)
+    core, pipeline, tf, _ = make_core(max_lag=1.0)
     tf.poses.update({2.0: np.eye(4), 5.0: np.eye(4)})
     core.on_cloud(cloud(2.0))
     core.on_cloud(cloud(2.0))  # a repeat
@@ -144,7 +160,11 @@ def test_out_of_order_late_and_unposed_clouds_are_dropped_and_counted():
     core.on_cloud(cloud(5.0))
     assert [f.stamp for f in pipeline.mapped] == [2.0, 5.0]
     stats = core.stats()
-    assert stats["stale_clouds"] == 2 and stats["clouds_without_pose"] == 1 and stats["clouds_received"] == 5
+    assert (
+        stats["stale_clouds"] == 2
+        and stats["clouds_without_pose"] == 1
+        and stats["clouds_received"] == 5
+    )
 
 
 def test_image_with_labels_is_segmented_with_camera_info_and_tf_extrinsic():
@@ -158,7 +178,9 @@ def test_image_with_labels_is_segmented_with_camera_info_and_tf_extrinsic():
     (frame,) = pipeline.segmented
     np.testing.assert_array_equal(frame.camera.K, K)
     np.testing.assert_array_equal(frame.camera.T_camera_lidar, T_CAMERA_LIDAR)
-    np.testing.assert_array_equal(frame.T_map_lidar, translation(2.0))  # the lidar pose at the image stamp
+    np.testing.assert_array_equal(
+        frame.T_map_lidar, translation(2.0)
+    )  # the lidar pose at the image stamp
     assert frame.labels.shape == (24, 32) and (frame.labels == 3).all() and (frame.image == 7).all()
     tf.poses[1.2] = translation(3.0)
     core.on_cloud(cloud(1.2))
@@ -167,7 +189,7 @@ def test_image_with_labels_is_segmented_with_camera_info_and_tf_extrinsic():
 
 
 def test_camera_info_of_another_size_skips_the_image():
-    core, pipeline, tf, outputs = make_core(kind="torchscript")
+    core, pipeline, tf, _ = make_core(kind="torchscript")
     tf.poses.update({1.0: np.eye(4), 2.0: np.eye(4), 3.0: np.eye(4)})
     core.on_image(image(0.5))  # before any camera_info
     core.on_camera_info(camera_info(width=64, height=48))
@@ -195,7 +217,9 @@ def test_camera_extrinsic_from_a_parameter_skips_tf():
 
 def test_odometry_pose_is_interpolated_moved_to_the_lidar_with_its_covariance():
     T_body_lidar = translation(0.0, 1.0)
-    core, pipeline, tf, _ = make_core(pose_source="odometry", T_body_lidar=T_body_lidar.reshape(-1).tolist())
+    core, pipeline, tf, _ = make_core(
+        pose_source="odometry", T_body_lidar=T_body_lidar.reshape(-1).tolist()
+    )
     covariance = np.diag([0.1, 0.1, 0.1, 0.0, 0.0, 0.04])
     for stamp, x in ((1.0, 0.0), (2.0, 4.0)):
         transform = StampedTransform("map", "base_link", stamp, translation(x))
@@ -212,7 +236,9 @@ def test_odometry_pose_is_interpolated_moved_to_the_lidar_with_its_covariance():
 
 
 def test_a_burst_of_clouds_faster_than_the_mapper_drops_the_oldest_and_reports_it():
-    core, pipeline, tf, outputs = make_core(mode="live", live={"cloud_queue": 2, "generation_period": 0.01})
+    core, pipeline, tf, _ = make_core(
+        mode="live", live={"cloud_queue": 2, "generation_period": 0.01}
+    )
     tf.poses.update({float(s): np.eye(4) for s in range(1, 7)})
     pipeline.release.clear()
     core.start()

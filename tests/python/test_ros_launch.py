@@ -6,10 +6,10 @@ from __future__ import annotations
 import os
 import shutil
 import subprocess
+from pathlib import Path
 
 import pytest
 import yaml
-
 from hybridtrav.ros.outputs import OUTPUT_NAMES
 from hybridtrav.ros.params import read_node_params
 
@@ -19,16 +19,42 @@ LAUNCH = "ros/launch/hybridtrav.launch"
 def roslaunch(repo_root, *args: str) -> str:
     if shutil.which("roslaunch") is None:
         pytest.skip("roslaunch is not installed (apt-get install python3-roslaunch)")
-    env = {**os.environ, "ROS_PACKAGE_PATH": str(repo_root / "ros"), "ROS_HOME": "/tmp/hybridtrav-roslaunch-test"}
-    result = subprocess.run(["roslaunch", *args], cwd=repo_root, env=env, capture_output=True, text=True, timeout=60)
-    assert result.returncode == 0, f"roslaunch {' '.join(args)} failed:\n{result.stdout}\n{result.stderr}"
+    env = {
+        **os.environ,
+        "ROS_PACKAGE_PATH": str(repo_root / "ros"),
+        "ROS_HOME": "/tmp/hybridtrav-roslaunch-test",
+    }
+    result = subprocess.run(
+        ["roslaunch", *args],
+        cwd=repo_root,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=60,
+        check=False,
+    )
+    assert result.returncode == 0, (
+        f"roslaunch {' '.join(args)} failed:\n{result.stdout}\n{result.stderr}"
+    )
     return result.stdout
 
 
 def test_launch_file_sets_valid_node_parameters(repo_root):
-    dumped = yaml.safe_load(roslaunch(repo_root, "--dump-params", LAUNCH, "mode:=replay", "segmentation:=oracle",
-                                      "pose_source:=odometry"))
-    private = {key[len("/hybridtrav/"):]: value for key, value in dumped.items() if key.startswith("/hybridtrav/")}
+    dumped = yaml.safe_load(
+        roslaunch(
+            repo_root,
+            "--dump-params",
+            LAUNCH,
+            "mode:=replay",
+            "segmentation:=oracle",
+            "pose_source:=odometry",
+        )
+    )
+    private = {
+        key[len("/hybridtrav/") :]: value
+        for key, value in dumped.items()
+        if key.startswith("/hybridtrav/")
+    }
     nested: dict = {}
     for key, value in private.items():  # roslaunch prints nested parameters as a/b/c: value
         *parents, leaf = key.split("/")
@@ -43,10 +69,14 @@ def test_launch_file_sets_valid_node_parameters(repo_root):
 
 
 def test_launch_file_starts_the_node_script(repo_root):
-    (command,) = [line for line in roslaunch(repo_root, "--args", "/hybridtrav", LAUNCH).splitlines() if line.strip()]
+    (command,) = [
+        line
+        for line in roslaunch(repo_root, "--args", "/hybridtrav", LAUNCH).splitlines()
+        if line.strip()
+    ]
     script = command.split()[-2]
     assert script.endswith("ros/scripts/hybridtrav_node") and os.access(script, os.X_OK)
-    assert "-m hybridtrav.ros" in open(script).read()
+    assert "-m hybridtrav.ros" in Path(script).read_text()
 
 
 def test_rviz_config_shows_the_node_outputs(repo_root):

@@ -26,20 +26,24 @@ import time
 import numpy as np
 import pytest
 
-rospy = pytest.importorskip("rospy", reason="ROS 1 is not installed (apt-get install python3-rospy; `make test` does)")
+rospy = pytest.importorskip(
+    "rospy", reason="ROS 1 is not installed (apt-get install python3-rospy; `make test` does)"
+)
 if shutil.which("rosmaster") is None:
-    pytest.skip("rosmaster is not installed (apt-get install python3-rosmaster; `make test` does)", allow_module_level=True)
+    pytest.skip(
+        "rosmaster is not installed (apt-get install python3-rosmaster; `make test` does)",
+        allow_module_level=True,
+    )
 
-from nav_msgs.msg import OccupancyGrid, Odometry  # noqa: E402
-from sensor_msgs.msg import CameraInfo, Image, PointCloud2  # noqa: E402
-from std_msgs.msg import String  # noqa: E402
-from tf2_msgs.msg import TFMessage  # noqa: E402
-
-from hybridtrav.frame import CameraCalibration, Frame  # noqa: E402
-from hybridtrav.io import ros_messages as rm  # noqa: E402
-from hybridtrav.io.ros_geometry import StampedTransform  # noqa: E402
-from hybridtrav.ros.launcher import NodeProcess, RosMaster  # noqa: E402
-from hybridtrav.ros.rospy_factory import RospyFactory  # noqa: E402
+from hybridtrav.frame import CameraCalibration, Frame
+from hybridtrav.io import ros_messages as rm
+from hybridtrav.io.ros_geometry import StampedTransform
+from hybridtrav.ros.launcher import NodeProcess, RosMaster
+from hybridtrav.ros.rospy_factory import RospyFactory
+from nav_msgs.msg import OccupancyGrid, Odometry
+from sensor_msgs.msg import CameraInfo, Image, PointCloud2
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
 
 F = RospyFactory()
 PYTHONPATH = str(__import__("pathlib").Path(__file__).resolve().parents[2] / "python")
@@ -68,9 +72,13 @@ def scene_points(T_map_lidar: np.ndarray) -> np.ndarray:
     b = np.arange(0.0, 0.6, 0.05)
     bx, by = np.meshgrid(4.0 + b, -0.3 + b)
     box = np.stack([bx.ravel(), by.ravel(), np.full(bx.size, 0.8)], axis=1)
-    points = np.vstack([ground[~((gx.ravel() > 3.9) & (gx.ravel() < 4.7) & (np.abs(gy.ravel()) < 0.4))], box])
+    points = np.vstack(
+        [ground[~((gx.ravel() > 3.9) & (gx.ravel() < 4.7) & (np.abs(gy.ravel()) < 0.4))], box]
+    )
     homogeneous = np.hstack([points, np.ones((len(points), 1))])
-    return np.ascontiguousarray((np.linalg.inv(T_map_lidar) @ homogeneous.T).T[:, :3], dtype=np.float32)
+    return np.ascontiguousarray(
+        (np.linalg.inv(T_map_lidar) @ homogeneous.T).T[:, :3], dtype=np.float32
+    )
 
 
 def label_image() -> np.ndarray:
@@ -92,7 +100,10 @@ def wait_for(condition, what: str, node: NodeProcess | None = None, timeout: flo
         if node is not None and not node.alive():
             pytest.fail(f"the node exited while waiting for {what}:\n{node.log()[-4000:]}")
         if time.monotonic() > deadline:
-            pytest.fail(f"timed out after {timeout} s waiting for {what}" + (f"\nnode log:\n{node.log()[-4000:]}" if node else ""))
+            pytest.fail(
+                f"timed out after {timeout} s waiting for {what}"
+                + (f"\nnode log:\n{node.log()[-4000:]}" if node else "")
+            )
         time.sleep(0.01)
 
 
@@ -103,8 +114,10 @@ class Listener:
         self.maps: list = []
         self.stats: dict = {}
         self._lock = threading.Lock()
-        self.subscribers = [rospy.Subscriber(node.topic("cost_map"), OccupancyGrid, self.maps.append),
-                            rospy.Subscriber(node.topic("stats"), String, self._on_stats)]
+        self.subscribers = [
+            rospy.Subscriber(node.topic("cost_map"), OccupancyGrid, self.maps.append),
+            rospy.Subscriber(node.topic("stats"), String, self._on_stats),
+        ]
 
     def _on_stats(self, message) -> None:
         with self._lock:
@@ -125,7 +138,9 @@ class Listener:
 @pytest.fixture(scope="module")
 def master(tmp_path_factory):
     with RosMaster(home=tmp_path_factory.mktemp("ros")) as ros_master:
-        saved = {k: os.environ.get(k) for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")}
+        saved = {
+            k: os.environ.get(k) for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")
+        }
         os.environ.update({k: ros_master.env[k] for k in saved})
         rospy.init_node("hybridtrav_test", anonymous=True, disable_signals=True)
         yield ros_master
@@ -135,12 +150,19 @@ def master(tmp_path_factory):
 
 
 def publishers(names_types: dict) -> dict:
-    return {name: rospy.Publisher(topic, kind, queue_size=20) for name, (topic, kind) in names_types.items()}
+    return {
+        name: rospy.Publisher(topic, kind, queue_size=20)
+        for name, (topic, kind) in names_types.items()
+    }
 
 
 def wait_connected(pubs: dict, node: NodeProcess) -> None:
     for name, publisher in pubs.items():
-        wait_for(lambda: publisher.get_num_connections() > 0, f"the node to subscribe to {name}", node)
+        wait_for(
+            lambda publisher=publisher: publisher.get_num_connections() > 0,
+            f"the node to subscribe to {name}",
+            node,
+        )
 
 
 def offline_pipeline():
@@ -152,27 +174,55 @@ def offline_pipeline():
 
 def assert_same_map(received, result) -> None:
     expected = rm.grid_to_occupancy_grid(F, result.grid, "fused_cost", "map", result.stamp)
-    assert (received.info.width, received.info.height) == (expected.info.width, expected.info.height)
-    assert np.float32(received.info.resolution) == np.float32(expected.info.resolution)  # float32 on the wire
+    assert (received.info.width, received.info.height) == (
+        expected.info.width,
+        expected.info.height,
+    )
+    assert np.float32(received.info.resolution) == np.float32(
+        expected.info.resolution
+    )  # float32 on the wire
     assert received.info.origin.position == expected.info.origin.position
     got, want = np.asarray(received.data, np.int8), np.asarray(expected.data, np.int8)
     differ = np.flatnonzero(got != want)
-    assert differ.size == 0, f"{differ.size} of {got.size} cells differ, e.g. cell {differ[:5]}: {got[differ[:5]]} != {want[differ[:5]]}"
-    assert np.count_nonzero(want != rm.UNKNOWN) > 100, "the map is nearly empty: the test would prove little"
+    assert differ.size == 0, (
+        f"{differ.size} of {got.size} cells differ, e.g. cell {differ[:5]}: {got[differ[:5]]} != {want[differ[:5]]}"
+    )
+    assert np.count_nonzero(want != rm.UNKNOWN) > 100, (
+        "the map is nearly empty: the test would prove little"
+    )
 
 
 # --- the tests -----------------------------------------------------------------------------------
 def test_replay_node_publishes_the_offline_pipeline_map_for_every_frame(master):
-    node = NodeProcess(master, "hybridtrav_replay", {
-        "mode": "replay", "lidar_frame": "lidar", "transform_timeout": 5.0, "config_overrides": PIPELINE_SETTINGS,
-    }, pythonpath=PYTHONPATH)
+    node = NodeProcess(
+        master,
+        "hybridtrav_replay",
+        {
+            "mode": "replay",
+            "lidar_frame": "lidar",
+            "transform_timeout": 5.0,
+            "config_overrides": PIPELINE_SETTINGS,
+        },
+        pythonpath=PYTHONPATH,
+    )
     listener = Listener(node)
-    pubs = publishers({"tf": ("/tf", TFMessage), "cloud": ("/points", PointCloud2), "image": ("/camera/image_raw", Image),
-                       "info": ("/camera/camera_info", CameraInfo), "labels": ("/camera/labels", Image)})
+    pubs = publishers(
+        {
+            "tf": ("/tf", TFMessage),
+            "cloud": ("/points", PointCloud2),
+            "image": ("/camera/image_raw", Image),
+            "info": ("/camera/camera_info", CameraInfo),
+            "labels": ("/camera/labels", Image),
+        }
+    )
     static = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
     try:
         wait_connected(pubs, node)
-        static.publish(rm.transforms_to_tf_message(F, [StampedTransform("lidar", "camera", 0.0, np.linalg.inv(T_CAMERA_LIDAR))]))
+        static.publish(
+            rm.transforms_to_tf_message(
+                F, [StampedTransform("lidar", "camera", 0.0, np.linalg.inv(T_CAMERA_LIDAR))]
+            )
+        )
         pipeline, rgb = offline_pipeline(), np.full((H, W, 3), 90, np.uint8)
         for k, (stamp, pose) in enumerate(DRIVE):
             tf = rm.transforms_to_tf_message(F, [StampedTransform("map", "lidar", stamp, pose)])
@@ -181,12 +231,24 @@ def test_replay_node_publishes_the_offline_pipeline_map_for_every_frame(master):
             pubs["info"].publish(rm.camera_info_message(F, K, np.zeros(5), W, H, "camera", stamp))
             pubs["labels"].publish(rm.numpy_to_image(F, label_image(), "mono8", "camera", stamp))
             pubs["image"].publish(rm.numpy_to_image(F, rgb, "rgb8", "camera", stamp))
-            wait_for(lambda: listener.count("images_segmented") > k, f"image {k} to be segmented", node)
+            wait_for(
+                lambda k=k: listener.count("images_segmented") > k,
+                f"image {k} to be segmented",
+                node,
+            )
             pubs["cloud"].publish(cloud)
-            received = wait_for(lambda: listener.map_at(stamp), f"the cost map of frame {k}", node)
-            frame = Frame(T_map_lidar=rm.transform_to_matrix(tf.transforms[0].transform), stamp=stamp,
-                          points=rm.pointcloud2_to_points(cloud).xyz, image=rgb, labels=label_image(),
-                          camera=CameraCalibration(K, np.zeros(5), W, H, T_CAMERA_LIDAR), index=k)
+            received = wait_for(
+                lambda stamp=stamp: listener.map_at(stamp), f"the cost map of frame {k}", node
+            )
+            frame = Frame(
+                T_map_lidar=rm.transform_to_matrix(tf.transforms[0].transform),
+                stamp=stamp,
+                points=rm.pointcloud2_to_points(cloud).xyz,
+                image=rgb,
+                labels=label_image(),
+                camera=CameraCalibration(K, np.zeros(5), W, H, T_CAMERA_LIDAR),
+                index=k,
+            )
             result = pipeline.process(frame)
             assert_same_map(received, result)
         # the comparison covered both halves of the fusion: grass cells from the label images and the box
@@ -201,39 +263,92 @@ def test_replay_node_publishes_the_offline_pipeline_map_for_every_frame(master):
 def test_live_node_with_odometry_drops_bad_inputs_counts_them_and_stops_on_sigint(master):
     T_body_lidar = np.eye(4)
     T_body_lidar[2, 3] = 1.0
-    node = NodeProcess(master, "hybridtrav_live", {
-        "mode": "live", "pose_source": "odometry", "pose_topic": "/odom", "lidar_frame": "lidar",
-        "T_body_lidar": T_body_lidar.reshape(-1).tolist(), "transform_timeout": 1.0, "stats_period": 0.1,
-        "generation_period": 0.05, "config_overrides": PIPELINE_SETTINGS,
-    }, pythonpath=PYTHONPATH, via_cli=True)  # started as `hybridtrav ros-node`
+    node = NodeProcess(
+        master,
+        "hybridtrav_live",
+        {
+            "mode": "live",
+            "pose_source": "odometry",
+            "pose_topic": "/odom",
+            "lidar_frame": "lidar",
+            "T_body_lidar": T_body_lidar.reshape(-1).tolist(),
+            "transform_timeout": 1.0,
+            "stats_period": 0.1,
+            "generation_period": 0.05,
+            "config_overrides": PIPELINE_SETTINGS,
+        },
+        pythonpath=PYTHONPATH,
+        via_cli=True,
+    )  # started as `hybridtrav ros-node`
     listener = Listener(node)
-    pubs = publishers({"odom": ("/odom", Odometry), "cloud": ("/points", PointCloud2), "image": ("/camera/image_raw", Image),
-                       "info": ("/camera/camera_info", CameraInfo), "labels": ("/camera/labels", Image)})
+    pubs = publishers(
+        {
+            "odom": ("/odom", Odometry),
+            "cloud": ("/points", PointCloud2),
+            "image": ("/camera/image_raw", Image),
+            "info": ("/camera/camera_info", CameraInfo),
+            "labels": ("/camera/labels", Image),
+        }
+    )
     covariance = np.diag([0.01, 0.01, 0.0025, 0.0004, 0.0004, 0.0009])
     try:
         wait_connected(pubs, node)
         (t0, _), (t1, pose1), (t2, pose2) = DRIVE[0], DRIVE[1], DRIVE[2]
-        pubs["cloud"].publish(rm.points_to_pointcloud2(F, scene_points(pose1), "lidar", t0))  # no pose yet
-        wait_for(lambda: listener.count("clouds_without_pose") == 1, "the unposed cloud to be skipped", node)
+        pubs["cloud"].publish(
+            rm.points_to_pointcloud2(F, scene_points(pose1), "lidar", t0)
+        )  # no pose yet
+        wait_for(
+            lambda: listener.count("clouds_without_pose") == 1,
+            "the unposed cloud to be skipped",
+            node,
+        )
         frames = []
         for stamp, pose in ((t1, pose1), (t2, pose2)):
             T_map_body = pose @ np.linalg.inv(T_body_lidar)
-            odometry = rm.odometry_message(F, StampedTransform("map", "base_link", stamp, T_map_body), covariance)
+            odometry = rm.odometry_message(
+                F, StampedTransform("map", "base_link", stamp, T_map_body), covariance
+            )
             pubs["odom"].publish(odometry)
             cloud = rm.points_to_pointcloud2(F, scene_points(pose), "lidar", stamp)
             pubs["cloud"].publish(cloud)
             received_pose, received_covariance = rm.pose_message_to_transform(odometry)
-            frames.append(Frame(T_map_lidar=received_pose.matrix @ T_body_lidar, stamp=stamp, points=rm.pointcloud2_to_points(cloud).xyz,
-                                pose_covariance=rm.propagate_pose_covariance(received_covariance, received_pose.matrix, T_body_lidar)))
-            wait_for(lambda: listener.count("clouds_received") == len(frames) + 1, f"cloud at {stamp}", node)
-        pubs["cloud"].publish(rm.points_to_pointcloud2(F, scene_points(pose1), "lidar", (t1 + t2) / 2))  # out of order
-        wait_for(lambda: listener.count("stale_clouds") == 1, "the out-of-order cloud to be dropped", node)
+            frames.append(
+                Frame(
+                    T_map_lidar=received_pose.matrix @ T_body_lidar,
+                    stamp=stamp,
+                    points=rm.pointcloud2_to_points(cloud).xyz,
+                    pose_covariance=rm.propagate_pose_covariance(
+                        received_covariance, received_pose.matrix, T_body_lidar
+                    ),
+                )
+            )
+            wait_for(
+                lambda: listener.count("clouds_received") == len(frames) + 1,
+                f"cloud at {stamp}",
+                node,
+            )
+        pubs["cloud"].publish(
+            rm.points_to_pointcloud2(F, scene_points(pose1), "lidar", (t1 + t2) / 2)
+        )  # out of order
+        wait_for(
+            lambda: listener.count("stale_clouds") == 1,
+            "the out-of-order cloud to be dropped",
+            node,
+        )
         pubs["info"].publish(rm.camera_info_message(F, K, np.zeros(5), W, H, "camera", t2))
         small = np.zeros((H // 2, W // 2), np.uint8)
         pubs["labels"].publish(rm.numpy_to_image(F, small, "mono8", "camera", t2))
-        pubs["image"].publish(rm.numpy_to_image(F, np.zeros((H // 2, W // 2, 3), np.uint8), "rgb8", "camera", t2))
-        wait_for(lambda: listener.count("camera_info_mismatch") == 1, "the mismatched image to be skipped", node)
-        received = wait_for(lambda: listener.map_at(t2), "a cost map stamped with the last cloud", node)
+        pubs["image"].publish(
+            rm.numpy_to_image(F, np.zeros((H // 2, W // 2, 3), np.uint8), "rgb8", "camera", t2)
+        )
+        wait_for(
+            lambda: listener.count("camera_info_mismatch") == 1,
+            "the mismatched image to be skipped",
+            node,
+        )
+        received = wait_for(
+            lambda: listener.map_at(t2), "a cost map stamped with the last cloud", node
+        )
         pipeline = offline_pipeline()
         results = [pipeline.process(frame) for frame in frames]
         assert_same_map(received, results[-1])

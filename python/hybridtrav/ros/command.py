@@ -17,8 +17,11 @@ def ros_node_command(ctx: typer.Context) -> None:
     try:
         import rospy  # noqa: F401
     except ImportError:
-        typer.echo("the ROS node needs ROS 1's rospy: apt-get install python3-rospy python3-tf2-ros "
-                   "python3-sensor-msgs python3-nav-msgs (see docs/ros.md)", err=True)
+        typer.echo(
+            "the ROS node needs ROS 1's rospy: apt-get install python3-rospy python3-tf2-ros "
+            "python3-sensor-msgs python3-nav-msgs (see docs/ros.md)",
+            err=True,
+        )
         raise typer.Exit(code=1)
     from hybridtrav.ros.node import run_node
 

@@ -22,7 +22,8 @@ import json
 import logging
 import threading
 import time
-from typing import Any, Callable, Optional
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -55,8 +56,14 @@ class _Warnings:
 class NodeCore:
     """Turns ROS messages into pipeline Frames and pipeline results into output messages."""
 
-    def __init__(self, params: NodeParams, pipeline: Any, factory: Any, publish: Publish,
-                 lookup_transform: TransformLookup) -> None:
+    def __init__(
+        self,
+        params: NodeParams,
+        pipeline: Any,
+        factory: Any,
+        publish: Publish,
+        lookup_transform: TransformLookup,
+    ) -> None:
         self.params, self.pipeline, self.factory = params, pipeline, factory
         self._publish, self._lookup = publish, lookup_transform
         self.counts: dict[str, int] = {}
@@ -80,7 +87,7 @@ class NodeCore:
             self.live = LivePipeline(pipeline, self._on_map)
 
     # --- life cycle ------------------------------------------------------------------------------
-    def start(self) -> "NodeCore":
+    def start(self) -> NodeCore:
         if self.live is not None:
             self.live.start()
         return self
@@ -95,13 +102,21 @@ class NodeCore:
             stats: dict[str, float] = dict(sorted(self.counts.items()))
         if self.live is not None:
             live = self.live.stats
-            stats.update(dropped_clouds=live.dropped_clouds, dropped_images=live.dropped_images,
-                         generations=live.generations, pipeline_errors=live.errors)
-        stats["last_cloud_stamp"] = float(self._last_cloud_stamp) if np.isfinite(self._last_cloud_stamp) else -1.0
+            stats.update(
+                dropped_clouds=live.dropped_clouds,
+                dropped_images=live.dropped_images,
+                generations=live.generations,
+                pipeline_errors=live.errors,
+            )
+        stats["last_cloud_stamp"] = (
+            float(self._last_cloud_stamp) if np.isfinite(self._last_cloud_stamp) else -1.0
+        )
         return stats
 
     def publish_stats(self) -> None:
-        self._publish("stats", lambda: self.factory.make("std_msgs/msg/String", data=json.dumps(self.stats())))
+        self._publish(
+            "stats", lambda: self.factory.make("std_msgs/msg/String", data=json.dumps(self.stats()))
+        )
 
     def count(self, kind: str) -> int:
         """Add one to counter `kind`; returns its new value."""
@@ -119,13 +134,18 @@ class NodeCore:
         """An Odometry or PoseWithCovarianceStamped: the body pose in the map, with covariance."""
         transform, covariance = rm.pose_message_to_transform(message)
         if transform.parent and transform.parent != self.params.map_frame:
-            self._drop("pose_frame_mismatch", f"pose is in frame '{transform.parent}', expected "
-                       f"'{self.params.map_frame}'; using it as the map frame")
+            self._drop(
+                "pose_frame_mismatch",
+                f"pose is in frame '{transform.parent}', expected "
+                f"'{self.params.map_frame}'; using it as the map frame",
+            )
         if transform.child:
             self._pose_body_frame = transform.child
-        self._poses.add(transform.stamp, transform.matrix, covariance if np.any(covariance) else None)
+        self._poses.add(
+            transform.stamp, transform.matrix, covariance if np.any(covariance) else None
+        )
 
-    def lidar_pose(self, lidar_frame: str, stamp: float) -> tuple[np.ndarray, Optional[np.ndarray]]:
+    def lidar_pose(self, lidar_frame: str, stamp: float) -> tuple[np.ndarray, np.ndarray | None]:
         """(T_map_lidar, 6x6 covariance or None) at `stamp`; TransformError when not available."""
         timeout = self.params.transform_timeout
         if self._poses is None:
@@ -134,7 +154,11 @@ class NodeCore:
         T_body_lidar = NodeParams.matrix(self.params.T_body_lidar)
         if T_body_lidar is None:
             body = self._pose_body_frame
-            T_body_lidar = np.eye(4) if body == lidar_frame else self._lookup(body, lidar_frame, stamp, timeout)
+            T_body_lidar = (
+                np.eye(4)
+                if body == lidar_frame
+                else self._lookup(body, lidar_frame, stamp, timeout)
+            )
         pose = T_map_body @ T_body_lidar
         if covariance is not None:
             covariance = rm.propagate_pose_covariance(covariance, T_map_body, T_body_lidar)
@@ -145,9 +169,15 @@ class NodeCore:
         """A PointCloud2: a mapping Frame (live: queued; replay: mapped and a map generated)."""
         self.count("clouds_received")
         stamp = rm.header_stamp(message)
-        if stamp <= self._last_cloud_stamp or stamp < self._newest_cloud_stamp - self.params.max_lag:
-            return self._drop("stale_clouds", f"cloud at t={stamp:.3f} s is not newer than the last "
-                              f"one ({self._last_cloud_stamp:.3f} s): dropped")
+        if (
+            stamp <= self._last_cloud_stamp
+            or stamp < self._newest_cloud_stamp - self.params.max_lag
+        ):
+            return self._drop(
+                "stale_clouds",
+                f"cloud at t={stamp:.3f} s is not newer than the last "
+                f"one ({self._last_cloud_stamp:.3f} s): dropped",
+            )
         self._newest_cloud_stamp = max(self._newest_cloud_stamp, stamp)
         lidar_frame = self.params.lidar_frame or message.header.frame_id.lstrip("/")
         try:
@@ -168,8 +198,14 @@ class NodeCore:
             self._on_map(self.pipeline.generate())
 
     def _on_map(self, result: Any) -> None:
-        publish_result(self.factory, self._publish, result, self.params.cost_layer, self.params.map_frame,
-                       self._camera_frame or "camera")
+        publish_result(
+            self.factory,
+            self._publish,
+            result,
+            self.params.cost_layer,
+            self.params.map_frame,
+            self._camera_frame or "camera",
+        )
         self.count("maps_published")
         if self.live is None:
             self.publish_stats()
@@ -211,28 +247,46 @@ class NodeCore:
                 pending[stamp] = item
                 while len(pending) > 4:  # the partner never came: forget the oldest
                     del pending[min(pending)]
-                    self._drop("images_without_labels", "image or label image without its partner: dropped")
+                    self._drop(
+                        "images_without_labels", "image or label image without its partner: dropped"
+                    )
                 return
             partner = waiting.pop(match)
         image, labels = (item, partner) if kind == "image" else (partner, item)
         self._segment(*image, labels=labels[2])
 
-    def _segment(self, stamp: float, frame_id: str, rgb: np.ndarray, labels: Optional[np.ndarray]) -> None:
-        if stamp <= self._last_image_stamp or stamp < self._newest_cloud_stamp - self.params.max_lag:
-            return self._drop("stale_images", f"image at t={stamp:.3f} s is out of order or late: dropped")
+    def _segment(
+        self, stamp: float, frame_id: str, rgb: np.ndarray, labels: np.ndarray | None
+    ) -> None:
+        if (
+            stamp <= self._last_image_stamp
+            or stamp < self._newest_cloud_stamp - self.params.max_lag
+        ):
+            return self._drop(
+                "stale_images", f"image at t={stamp:.3f} s is out of order or late: dropped"
+            )
         info = self._camera_info
         if info is None:
-            return self._drop("images_without_camera_info", "image skipped: no camera_info received yet")
+            return self._drop(
+                "images_without_camera_info", "image skipped: no camera_info received yet"
+            )
         if (int(info.width), int(info.height)) != (rgb.shape[1], rgb.shape[0]):
-            return self._drop("camera_info_mismatch", f"image is {rgb.shape[1]}x{rgb.shape[0]} but "
-                              f"camera_info is for {info.width}x{info.height}: image skipped")
+            return self._drop(
+                "camera_info_mismatch",
+                f"image is {rgb.shape[1]}x{rgb.shape[0]} but "
+                f"camera_info is for {info.width}x{info.height}: image skipped",
+            )
         if not self._lidar_frame:
-            return self._drop("images_without_pose", "image skipped: no cloud yet, so the lidar frame is unknown")
+            return self._drop(
+                "images_without_pose", "image skipped: no cloud yet, so the lidar frame is unknown"
+            )
         camera_frame = self.params.camera_frame or frame_id or info.header.frame_id.lstrip("/")
         try:
             T_camera_lidar = NodeParams.matrix(self.params.T_camera_lidar)
             if T_camera_lidar is None:
-                T_camera_lidar = self._lookup(camera_frame, self._lidar_frame, stamp, self.params.transform_timeout)
+                T_camera_lidar = self._lookup(
+                    camera_frame, self._lidar_frame, stamp, self.params.transform_timeout
+                )
             pose, _ = self.lidar_pose(self._lidar_frame, stamp)
             camera = rm.camera_info_to_calibration(info, T_camera_lidar)
             frame = Frame(T_map_lidar=pose, stamp=stamp, image=rgb, camera=camera, labels=labels)

@@ -18,7 +18,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Optional
+from typing import Any, Self
 
 
 def free_port() -> int:
@@ -31,19 +31,29 @@ def free_port() -> int:
 class RosMaster:
     """`rosmaster --core -p <free port>` on loopback, stopped on exit."""
 
-    def __init__(self, home: Optional[Path] = None, timeout: float = 20.0) -> None:
+    def __init__(self, home: Path | None = None, timeout: float = 20.0) -> None:
         executable = shutil.which("rosmaster")
         if executable is None:
             raise FileNotFoundError("rosmaster not found: apt-get install python3-rosmaster")
         self.port = free_port()
         self.uri = f"http://127.0.0.1:{self.port}"
         self.home = Path(home or tempfile.mkdtemp(prefix="hybridtrav-ros-"))
-        self.env = {**os.environ, "ROS_MASTER_URI": self.uri, "ROS_IP": "127.0.0.1",
-                    "ROS_HOSTNAME": "127.0.0.1", "ROS_HOME": str(self.home), "ROS_LOG_DIR": str(self.home / "log")}
+        self.env = {
+            **os.environ,
+            "ROS_MASTER_URI": self.uri,
+            "ROS_IP": "127.0.0.1",
+            "ROS_HOSTNAME": "127.0.0.1",
+            "ROS_HOME": str(self.home),
+            "ROS_LOG_DIR": str(self.home / "log"),
+        }
         self.env.pop("ROS_NAMESPACE", None)
-        self._log = open(self.home / "rosmaster.log", "wb")
-        self.process = subprocess.Popen([executable, "--core", "-p", str(self.port)], env=self.env,
-                                        stdout=self._log, stderr=subprocess.STDOUT)
+        self._log = open(self.home / "rosmaster.log", "wb")  # noqa: SIM115  (the master's lifetime)
+        self.process = subprocess.Popen(
+            [executable, "--core", "-p", str(self.port)],
+            env=self.env,
+            stdout=self._log,
+            stderr=subprocess.STDOUT,
+        )
         self._wait(timeout)
 
     def _wait(self, timeout: float) -> None:
@@ -52,8 +62,10 @@ class RosMaster:
         deadline = time.monotonic() + timeout
         while True:
             if self.process.poll() is not None:
-                raise RuntimeError(f"rosmaster exited with {self.process.returncode}: "
-                                   f"{(self.home / 'rosmaster.log').read_text(errors='replace')}")
+                raise RuntimeError(
+                    f"rosmaster exited with {self.process.returncode}: "
+                    f"{(self.home / 'rosmaster.log').read_text(errors='replace')}"
+                )
             try:
                 code, _, _ = xmlrpc.client.ServerProxy(self.uri).getPid("/hybridtrav_launcher")
                 if code == 1:
@@ -62,7 +74,9 @@ class RosMaster:
                 pass
             if time.monotonic() > deadline:
                 self.stop()
-                raise TimeoutError(f"rosmaster on port {self.port} did not answer within {timeout} s")
+                raise TimeoutError(
+                    f"rosmaster on port {self.port} did not answer within {timeout} s"
+                )
             time.sleep(0.05)
 
     def set_params(self, namespace: str, params: dict[str, Any]) -> None:
@@ -71,7 +85,9 @@ class RosMaster:
 
         proxy = xmlrpc.client.ServerProxy(self.uri)
         for name, value in params.items():
-            code, message, _ = proxy.setParam("/hybridtrav_launcher", f"{namespace.rstrip('/')}/{name}", value)
+            code, message, _ = proxy.setParam(
+                "/hybridtrav_launcher", f"{namespace.rstrip('/')}/{name}", value
+            )
             if code != 1:
                 raise ValueError(f"cannot set parameter {name}: {message}")
 
@@ -85,7 +101,7 @@ class RosMaster:
                 self.process.wait()
         self._log.close()
 
-    def __enter__(self) -> "RosMaster":
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc) -> None:
@@ -96,18 +112,28 @@ class NodeProcess:
     """`python -m hybridtrav.ros __name:=<name>` (or `python -m hybridtrav ros-node ...` with
     `via_cli`) with private parameters, against `master`."""
 
-    def __init__(self, master: RosMaster, name: str, params: dict[str, Any], pythonpath: Optional[str] = None,
-                 via_cli: bool = False):
+    def __init__(
+        self,
+        master: RosMaster,
+        name: str,
+        params: dict[str, Any],
+        pythonpath: str | None = None,
+        via_cli: bool = False,
+    ):
         self.master, self.name = master, name
         master.set_params(f"/{name}", params)
         env = dict(master.env)
         if pythonpath:
             env["PYTHONPATH"] = pythonpath + os.pathsep + env.get("PYTHONPATH", "")
         self.log_path = master.home / f"{name}.log"
-        self._log = open(self.log_path, "wb")
+        self._log = open(self.log_path, "wb")  # noqa: SIM115  (the node's lifetime)
         entry = ["hybridtrav", "ros-node"] if via_cli else ["hybridtrav.ros"]
-        self.process = subprocess.Popen([sys.executable, "-m", *entry, f"__name:={name}"], env=env,
-                                        stdout=self._log, stderr=subprocess.STDOUT)
+        self.process = subprocess.Popen(
+            [sys.executable, "-m", *entry, f"__name:={name}"],
+            env=env,
+            stdout=self._log,
+            stderr=subprocess.STDOUT,
+        )
 
     def topic(self, output: str) -> str:
         """The resolved name of one of the node's outputs (`cost_map` -> `/<name>/cost_map`)."""

@@ -13,7 +13,8 @@ from __future__ import annotations
 
 import logging
 import sys
-from typing import Any, Callable, Optional
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -36,11 +37,19 @@ def _tf_lookup(buffer: Any) -> Callable[[str, str, float, float], np.ndarray]:
 
     def lookup(target: str, source: str, stamp: float, timeout: float) -> np.ndarray:
         try:
-            stamped = buffer.lookup_transform(target, source, rospy.Time.from_sec(stamp), rospy.Duration.from_sec(timeout))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException, tf2_ros.ExtrapolationException,
-                tf2_ros.TransformException) as error:
-            raise TransformError(f"no transform {target} <- {source} at t={stamp:.3f} s after waiting "
-                                 f"{timeout} s: {error}") from None
+            stamped = buffer.lookup_transform(
+                target, source, rospy.Time.from_sec(stamp), rospy.Duration.from_sec(timeout)
+            )
+        except (
+            tf2_ros.LookupException,
+            tf2_ros.ConnectivityException,
+            tf2_ros.ExtrapolationException,
+            tf2_ros.TransformException,
+        ) as error:
+            raise TransformError(
+                f"no transform {target} <- {source} at t={stamp:.3f} s after waiting "
+                f"{timeout} s: {error}"
+            ) from None
         return transform_to_matrix(stamped.transform)
 
     return lookup
@@ -60,7 +69,7 @@ def build_pipeline(params: NodeParams) -> Any:
 class CostMapNode:
     """The running node: rospy subscribers feed `NodeCore`, its outputs go to rospy publishers."""
 
-    def __init__(self, params: NodeParams, pipeline: Optional[Any] = None) -> None:
+    def __init__(self, params: NodeParams, pipeline: Any | None = None) -> None:
         import rospy
         import tf2_ros
         from geometry_msgs.msg import PoseWithCovarianceStamped
@@ -72,35 +81,86 @@ class CostMapNode:
         self.factory = RospyFactory()
         self.tf_buffer = tf2_ros.Buffer(cache_time=rospy.Duration(max(10.0, params.pose_history)))
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
-        types = {"cost_map": OccupancyGrid, "elevation_cloud": PointCloud2, "cost_cloud": PointCloud2,
-                 "semantic_mask": Image, "semantic_mask_color": Image, "stats": String}
-        self.publishers = {name: rospy.Publisher(f"~{name}", types[name], queue_size=2, latch=name in ("stats", "cost_map"))
-                           for name in OUTPUT_NAMES}
+        types = {
+            "cost_map": OccupancyGrid,
+            "elevation_cloud": PointCloud2,
+            "cost_cloud": PointCloud2,
+            "semantic_mask": Image,
+            "semantic_mask_color": Image,
+            "stats": String,
+        }
+        self.publishers = {
+            name: rospy.Publisher(
+                f"~{name}", types[name], queue_size=2, latch=name in ("stats", "cost_map")
+            )
+            for name in OUTPUT_NAMES
+        }
         pipeline = pipeline if pipeline is not None else build_pipeline(params)
-        self.core = NodeCore(params, pipeline, self.factory, self._publish, _tf_lookup(self.tf_buffer)).start()
+        self.core = NodeCore(
+            params, pipeline, self.factory, self._publish, _tf_lookup(self.tf_buffer)
+        ).start()
         kind = pipeline.config.segmentation.kind
         big = 1 << 24  # rospy reads a whole cloud per callback; a small buffer adds latency
         q = params.queue_size
-        self.subscribers = [rospy.Subscriber(params.cloud_topic, PointCloud2, self._guard(self.core.on_cloud),
-                                             queue_size=q, buff_size=big, tcp_nodelay=True)]
+        self.subscribers = [
+            rospy.Subscriber(
+                params.cloud_topic,
+                PointCloud2,
+                self._guard(self.core.on_cloud),
+                queue_size=q,
+                buff_size=big,
+                tcp_nodelay=True,
+            )
+        ]
         if kind != "none":
-            image_type, on_image = ((CompressedImage, self.core.on_compressed_image) if params.image_compressed
-                                    else (Image, self.core.on_image))
+            image_type, on_image = (
+                (CompressedImage, self.core.on_compressed_image)
+                if params.image_compressed
+                else (Image, self.core.on_image)
+            )
             self.subscribers += [
-                rospy.Subscriber(params.image_topic, image_type, self._guard(on_image), queue_size=q, buff_size=big),
-                rospy.Subscriber(params.camera_info_topic, CameraInfo, self._guard(self.core.on_camera_info), queue_size=q),
+                rospy.Subscriber(
+                    params.image_topic,
+                    image_type,
+                    self._guard(on_image),
+                    queue_size=q,
+                    buff_size=big,
+                ),
+                rospy.Subscriber(
+                    params.camera_info_topic,
+                    CameraInfo,
+                    self._guard(self.core.on_camera_info),
+                    queue_size=q,
+                ),
             ]
             if kind == "oracle":
-                self.subscribers.append(rospy.Subscriber(params.labels_topic, Image, self._guard(self.core.on_labels),
-                                                         queue_size=q, buff_size=big))
+                self.subscribers.append(
+                    rospy.Subscriber(
+                        params.labels_topic,
+                        Image,
+                        self._guard(self.core.on_labels),
+                        queue_size=q,
+                        buff_size=big,
+                    )
+                )
         if params.pose_source != "tf":
             pose_type = Odometry if params.pose_source == "odometry" else PoseWithCovarianceStamped
-            self.subscribers.append(rospy.Subscriber(params.pose_topic, pose_type, self._guard(self.core.on_pose),
-                                                     queue_size=100))
-        self.stats_timer = rospy.Timer(rospy.Duration.from_sec(params.stats_period), lambda _: self.core.publish_stats())
+            self.subscribers.append(
+                rospy.Subscriber(
+                    params.pose_topic, pose_type, self._guard(self.core.on_pose), queue_size=100
+                )
+            )
+        self.stats_timer = rospy.Timer(
+            rospy.Duration.from_sec(params.stats_period), lambda _: self.core.publish_stats()
+        )
         self.core.publish_stats()
-        log.info("hybridtrav node up (mode %s, pose from %s, segmentation %s): clouds on %s",
-                 params.mode, params.pose_source, kind, rospy.resolve_name(params.cloud_topic))
+        log.info(
+            "hybridtrav node up (mode %s, pose from %s, segmentation %s): clouds on %s",
+            params.mode,
+            params.pose_source,
+            kind,
+            rospy.resolve_name(params.cloud_topic),
+        )
 
     def _publish(self, name: str, build: Callable[[], Any]) -> None:
         publisher = self.publishers[name]
@@ -115,7 +175,9 @@ class CostMapNode:
                 callback(message)
             except Exception:
                 self.core.count("callback_errors")
-                log.exception("hybridtrav node: a %s message could not be handled", type(message).__name__)
+                log.exception(
+                    "hybridtrav node: a %s message could not be handled", type(message).__name__
+                )
 
         return guarded
 
@@ -128,7 +190,7 @@ class CostMapNode:
         log.info("hybridtrav node stopped; counters: %s", self.core.stats())
 
 
-def run_node(argv: Optional[list[str]] = None) -> int:
+def run_node(argv: list[str] | None = None) -> int:
     """Start the node, spin until shutdown (SIGINT, rosnode kill), stop cleanly; returns 0."""
     import rospy
 
@@ -140,7 +202,7 @@ def run_node(argv: Optional[list[str]] = None) -> int:
     try:
         params = read_node_params(rospy.get_param("~", {}))
         node = CostMapNode(params)
-    except Exception as error:  # a bad parameter or config: say what, and exit non-zero
+    except Exception as error:  # noqa: BLE001  (a bad parameter or config: say what, exit 2)
         log.error("hybridtrav node cannot start: %s", error)
         return 2
     rospy.on_shutdown(node.shutdown)

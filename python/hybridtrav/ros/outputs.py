@@ -10,14 +10,22 @@
 
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
 from hybridtrav.io.ros_messages import grid_to_occupancy_grid, numpy_to_image, points_to_pointcloud2
 
 Publish = Callable[[str, Callable[[], Any]], None]
-OUTPUT_NAMES = ("cost_map", "elevation_cloud", "cost_cloud", "semantic_mask", "semantic_mask_color", "stats")
+OUTPUT_NAMES = (
+    "cost_map",
+    "elevation_cloud",
+    "cost_cloud",
+    "semantic_mask",
+    "semantic_mask_color",
+    "stats",
+)
 
 
 def cell_centres(grid: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -39,8 +47,9 @@ def layer_cloud(factory: Any, grid: Any, value_layer: str, frame_id: str, stamp:
     return points_to_pointcloud2(factory, xyz, frame_id, stamp, intensity=values[known])
 
 
-def publish_result(factory: Any, publish: Publish, result: Any, cost_layer: str, map_frame: str,
-                   camera_frame: str) -> None:
+def publish_result(
+    factory: Any, publish: Publish, result: Any, cost_layer: str, map_frame: str, camera_frame: str
+) -> None:
     """Hand every output of `result` to `publish(name, build)`; `build` makes the message lazily,
     so that outputs nobody listens to cost nothing."""
     from hybridtrav.ontology import colorize
@@ -48,10 +57,16 @@ def publish_result(factory: Any, publish: Publish, result: Any, cost_layer: str,
     grid, stamp = result.grid, result.stamp
     publish("cost_map", lambda: grid_to_occupancy_grid(factory, grid, cost_layer, map_frame, stamp))
     if "elevation" in grid:
-        publish("elevation_cloud", lambda: layer_cloud(factory, grid, "elevation", map_frame, stamp))
+        publish(
+            "elevation_cloud", lambda: layer_cloud(factory, grid, "elevation", map_frame, stamp)
+        )
         publish("cost_cloud", lambda: layer_cloud(factory, grid, cost_layer, map_frame, stamp))
     if result.mask is not None:
         mask = np.ascontiguousarray(result.mask, dtype=np.uint8)
-        publish("semantic_mask", lambda: numpy_to_image(factory, mask, "mono8", camera_frame, stamp))
-        publish("semantic_mask_color",
-                lambda: numpy_to_image(factory, colorize(mask), "rgb8", camera_frame, stamp))
+        publish(
+            "semantic_mask", lambda: numpy_to_image(factory, mask, "mono8", camera_frame, stamp)
+        )
+        publish(
+            "semantic_mask_color",
+            lambda: numpy_to_image(factory, colorize(mask), "rgb8", camera_frame, stamp),
+        )

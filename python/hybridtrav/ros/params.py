@@ -8,7 +8,7 @@ dict, as `rosparam` loads it). `~generation_period`, when set, overrides `live.g
 
 from __future__ import annotations
 
-from typing import Any, Literal, Optional
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
@@ -24,7 +24,9 @@ class NodeParams(BaseModel):
     # inputs
     cloud_topic: str = "points"
     image_topic: str = "camera/image_raw"
-    image_compressed: bool = Field(False, description="image_topic carries sensor_msgs/CompressedImage")
+    image_compressed: bool = Field(
+        False, description="image_topic carries sensor_msgs/CompressedImage"
+    )
     camera_info_topic: str = "camera/camera_info"
     labels_topic: str = Field("camera/labels", description="raw class-id images (oracle segmenter)")
     pose_source: Literal["tf", "odometry", "pose"] = "tf"
@@ -34,17 +36,21 @@ class NodeParams(BaseModel):
     body_frame: str = Field("base_link", description="child frame of a PoseWithCovarianceStamped")
     lidar_frame: str = ""
     camera_frame: str = ""
-    T_camera_lidar: Optional[list[float]] = Field(None, description="16 numbers, row-major; None = TF")
-    T_body_lidar: Optional[list[float]] = Field(None, description="16 numbers, row-major; None = TF")
+    T_camera_lidar: list[float] | None = Field(None, description="16 numbers, row-major; None = TF")
+    T_body_lidar: list[float] | None = Field(None, description="16 numbers, row-major; None = TF")
     # robustness
     transform_timeout: float = Field(0.2, ge=0.0, description="s to wait for a pose or transform")
-    max_lag: float = Field(1.0, gt=0.0, description="inputs older than the newest cloud by more are stale")
-    sync_tolerance: float = Field(0.01, ge=0.0, description="s between an image and its label image")
+    max_lag: float = Field(
+        1.0, gt=0.0, description="inputs older than the newest cloud by more are stale"
+    )
+    sync_tolerance: float = Field(
+        0.01, ge=0.0, description="s between an image and its label image"
+    )
     pose_history: float = Field(10.0, gt=0.0, description="s of Odometry/pose samples kept")
     # processing and outputs
     mode: Literal["live", "replay"] = "live"
-    generation_period: Optional[float] = Field(None, gt=0.0)
-    config: Optional[str] = None
+    generation_period: float | None = Field(None, gt=0.0)
+    config: str | None = None
     config_overrides: dict[str, Any] = Field(default_factory=dict)
     cost_layer: str = "fused_cost"
     stats_period: float = Field(1.0, gt=0.0, description="s between ~stats messages (live mode)")
@@ -52,15 +58,19 @@ class NodeParams(BaseModel):
 
     @field_validator("T_camera_lidar", "T_body_lidar")
     @classmethod
-    def _rigid(cls, value: Optional[list[float]], info) -> Optional[list[float]]:
+    def _rigid(cls, value: list[float] | None, info) -> list[float] | None:
         if value is not None:
             if len(value) != 16:
-                raise ValueError(f"{info.field_name} needs 16 numbers (row-major 4x4), got {len(value)}")
-            check_rigid_transform(np.asarray(value, dtype=np.float64).reshape(4, 4), info.field_name)
+                raise ValueError(
+                    f"{info.field_name} needs 16 numbers (row-major 4x4), got {len(value)}"
+                )
+            check_rigid_transform(
+                np.asarray(value, dtype=np.float64).reshape(4, 4), info.field_name
+            )
         return value
 
     @staticmethod
-    def matrix(value: Optional[list[float]]) -> Optional[np.ndarray]:
+    def matrix(value: list[float] | None) -> np.ndarray | None:
         """A 16-number parameter as a 4x4 float64 matrix (None stays None)."""
         return None if value is None else np.asarray(value, dtype=np.float64).reshape(4, 4)
 

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import bisect
 import threading
-from typing import Optional
 
 import numpy as np
 
@@ -27,10 +26,10 @@ class PoseHistory:
         self.history, self.tolerance = float(history), float(tolerance)
         self._stamps: list[float] = []
         self._poses: list[np.ndarray] = []
-        self._covariances: list[Optional[np.ndarray]] = []
+        self._covariances: list[np.ndarray | None] = []
         self._changed = threading.Condition()
 
-    def add(self, stamp: float, pose: np.ndarray, covariance: Optional[np.ndarray]) -> None:
+    def add(self, stamp: float, pose: np.ndarray, covariance: np.ndarray | None) -> None:
         """Add one sample (out-of-order samples are sorted in; a repeated stamp replaces)."""
         with self._changed:
             index = bisect.bisect_left(self._stamps, stamp)
@@ -44,14 +43,16 @@ class PoseHistory:
             del self._stamps[:cut], self._poses[:cut], self._covariances[:cut]
             self._changed.notify_all()
 
-    def lookup(self, stamp: float, timeout: float = 0.0) -> tuple[np.ndarray, Optional[np.ndarray]]:
+    def lookup(self, stamp: float, timeout: float = 0.0) -> tuple[np.ndarray, np.ndarray | None]:
         """(pose, covariance) at `stamp`; waits up to `timeout` s for a newer sample if needed."""
         with self._changed:
-            self._changed.wait_for(lambda: bool(self._stamps) and self._stamps[-1] >= stamp - self.tolerance,
-                                   timeout=timeout)
+            self._changed.wait_for(
+                lambda: bool(self._stamps) and self._stamps[-1] >= stamp - self.tolerance,
+                timeout=timeout,
+            )
             return self._at(stamp)
 
-    def _at(self, stamp: float) -> tuple[np.ndarray, Optional[np.ndarray]]:
+    def _at(self, stamp: float) -> tuple[np.ndarray, np.ndarray | None]:
         stamps = self._stamps
         if not stamps:
             raise TransformError("no pose received yet")
