@@ -5,8 +5,8 @@ A private `rosmaster` and the node (`python -m hybridtrav.ros`, geometry only: s
 on flat ground with a box) with their TF and listens to `~cost_map`.
 
 - latency, replay mode: one cloud published, time until the OccupancyGrid stamped with it arrives
-  (mapping + generation + both ROS hops); the lower bound is `Pipeline.process` on the same cloud
-  in this process, with no ROS in between.
+  (mapping + generation + both ROS hops); the lower bound is the node's own mapping + generation
+  time for the same clouds (reported in its `~stats`), i.e. the latency without any ROS transport.
 - latency, live mode (the seed's asynchronous design): clouds at a steady rate, time from each
   cloud to the first map stamped with it; the generation timer adds up to one period.
 - sustained rate: the highest of the tried cloud rates at which the live node drops no cloud
@@ -23,7 +23,7 @@ import time
 
 import numpy as np
 
-RATES = (2.0, 5.0, 10.0, 20.0, 40.0)
+RATES = (5.0, 10.0, 20.0, 40.0, 80.0, 160.0)
 
 
 def synthetic_scan(T_map_lidar: np.ndarray, rings: int = 64, columns: int = 1024) -> np.ndarray:
@@ -94,16 +94,17 @@ class _Client:
                 )
             time.sleep(0.002)
 
-    def send(self, stamp: float, points: np.ndarray, pose: np.ndarray) -> float:
+    def send(self, stamp: float, cloud, pose: np.ndarray) -> float:
+        """Publish the pose on /tf, then `cloud` restamped; returns the time the cloud went out."""
         from hybridtrav.io.ros_geometry import StampedTransform
 
         rm, f = self.rm, self.factory
-        message = rm.points_to_pointcloud2(f, points, "lidar", stamp)
         self.tf.publish(
             rm.transforms_to_tf_message(f, [StampedTransform("map", "lidar", stamp, pose)])
         )
+        cloud.header.stamp = rm.make_header(f, "lidar", stamp).stamp
         sent = time.perf_counter()
-        self.cloud.publish(message)
+        self.cloud.publish(cloud)
         return sent
 
     def close(self):
@@ -129,33 +130,43 @@ def _start(master, name, params):
     return NodeProcess(master, name, {**base, **params}, pythonpath=os.environ.get("PYTHONPATH"))
 
 
-def _replay_latency(master, factory, scan, count):
+def _replay_latency(master, factory, cloud, count):
+    """(latencies, node-side mapping + generation times) of `count` clouds in replay mode."""
     node = _start(master, "bench_replay", {"mode": "replay"})
     client = _Client(master, node, factory)
-    latencies = []
+    latencies, compute = [], []
     try:
         for k in range(count):
             stamp = 1000.0 + 0.25 * k
-            sent = client.send(stamp, scan, _pose(0.1 * k))
-            client._wait(lambda stamp=stamp: stamp in client.arrivals, 30, f"the map of cloud {k}")
+            sent = client.send(stamp, cloud, _pose(0.1 * k))
+            client._wait(
+                lambda stamp=stamp: (
+                    stamp in client.arrivals and client.stats.get("last_cloud_stamp") == stamp
+                ),
+                30,
+                f"the map of cloud {k}",
+            )
             latencies.append(client.arrivals[stamp] - sent)
+            compute.append(client.stats["last_step_seconds"])
     finally:
         client.close()
         node.interrupt()
-    return latencies[1:]  # the first one includes warm-up (allocations, first TF)
+    return latencies[1:], compute[1:]  # the first one includes warm-up (allocations, first TF)
 
 
-def _live_run(master, factory, scan, rate, seconds, name):
+def _live_run(master, factory, cloud, rate, seconds, name):
     node = _start(master, name, {"mode": "live", "generation_period": 0.1})
     client = _Client(master, node, factory)
     sent = {}
     try:
+        # jittered send times (fixed seed), so that the input is not phase-locked to the timer
+        jitter = np.random.default_rng(7).uniform(0.0, 0.5 / rate, int(rate * seconds))
         start = time.perf_counter()
         for k in range(int(rate * seconds)):
-            while time.perf_counter() < start + k / rate:
+            while time.perf_counter() < start + k / rate + jitter[k]:
                 time.sleep(0.0005)
             stamp = 2000.0 + 0.25 * k
-            sent[stamp] = client.send(stamp, scan, _pose(0.05 * k))
+            sent[stamp] = client.send(stamp, cloud, _pose(0.05 * k))
         last = max(sent)
         settled, previous = time.monotonic(), None
         while time.monotonic() - settled < 1.0:  # until the counters stop changing for 1 s
@@ -198,59 +209,51 @@ def run(ctx) -> list[dict]:
                 "note": "skipped: rosmaster not installed",
             }
         ]
-    from hybridtrav.frame import Frame
-    from hybridtrav.pipeline import Pipeline
-    from hybridtrav.pipeline_config import load_pipeline_config
+    from hybridtrav.io import ros_messages as rm
     from hybridtrav.ros.launcher import RosMaster
     from hybridtrav.ros.rospy_factory import RospyFactory
 
     scan = synthetic_scan(_pose(0.0))
     factory = RospyFactory()
-    pipeline = Pipeline(
-        load_pipeline_config(None, {"segmentation": {"kind": "none"}}, use_environment=False)
-    )
-    offline = []
-    for k in range(4 if ctx.quick else 11):
-        t = time.perf_counter()
-        pipeline.process(Frame(T_map_lidar=_pose(0.1 * k), stamp=1000.0 + 0.25 * k, points=scan))
-        offline.append(time.perf_counter() - t)
-    offline = offline[1:]
+    cloud = rm.points_to_pointcloud2(factory, scan, "lidar", 0.0)
     rows = []
     with RosMaster() as master:
-        os.environ.update(
-            {k: master.env[k] for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")}
-        )
+        for key in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR"):
+            os.environ[key] = master.env[key]
         rospy.init_node("hybridtrav_bench", anonymous=True, disable_signals=True)
-        replay = _replay_latency(master, factory, scan, 4 if ctx.quick else 11)
+        latencies, compute = _replay_latency(master, factory, cloud, 6 if ctx.quick else 21)
+        note = f"{scan.shape[0]}-point scans, {len(latencies)} clouds, segmentation none"
         rows += [
             {
-                "figure": "ROS node latency, last cloud -> cost map (replay mode), median",
-                "value": 1e3 * float(np.median(replay)),
+                "figure": "ROS node latency, cloud published -> its cost map received (replay), median",
+                "value": 1e3 * float(np.median(latencies)),
                 "unit": "ms",
                 "target": "",
-                "note": f"{scan.shape[0]} points, {len(replay)} clouds, segmentation none",
+                "note": f"{note}; p95 {1e3 * float(np.percentile(latencies, 95)):.1f} ms",
             },
             {
-                "figure": "lower bound: Pipeline.process on the same cloud, no ROS, median",
-                "value": 1e3 * float(np.median(offline)),
+                "figure": "lower bound: the node's mapping + generation of the same clouds, median",
+                "value": 1e3 * float(np.median(compute)),
                 "unit": "ms",
                 "target": "",
-                "note": "mapping + generation in one process",
+                "note": "measured inside the node (~stats last_step_seconds); the rest is ROS",
             },
         ]
         best, seconds = 0.0, (2.0 if ctx.quick else 4.0)
-        for index, rate in enumerate(RATES[:3] if ctx.quick else RATES):
-            dropped, latencies, got_last, total = _live_run(
-                master, factory, scan, rate, seconds, f"bench_live_{index}"
+        rates = RATES[:3] if ctx.quick else RATES
+        for index, rate in enumerate(rates):
+            dropped, live, got_last, total = _live_run(
+                master, factory, cloud, rate, seconds, f"bench_live_{index}"
             )
-            if rate == 5.0 and latencies:
+            if rate == 10.0 and live:
                 rows.append(
                     {
-                        "figure": "ROS node latency, cloud -> first map with it (live, 0.1 s timer), median",
-                        "value": 1e3 * float(np.median(latencies)),
+                        "figure": "ROS node latency, cloud -> first map with it (live, 0.1 s timer)",
+                        "value": 1e3 * float(np.median(live)),
                         "unit": "ms",
                         "target": "",
-                        "note": f"5 Hz input; p95 {1e3 * float(np.percentile(latencies, 95)):.0f} ms",
+                        "note": f"10 Hz input (jittered), median; p95 "
+                        f"{1e3 * float(np.percentile(live, 95)):.0f} ms; the timer adds 0..100 ms",
                     }
                 )
             if dropped == 0 and got_last:
@@ -262,7 +265,7 @@ def run(ctx) -> list[dict]:
                         "value": float(dropped),
                         "unit": "clouds",
                         "target": "",
-                        "note": f"of {total} in {seconds:g} s (drop-oldest queue)",
+                        "note": f"of {total} in {seconds:g} s (drop-oldest queue and rospy's queue)",
                     }
                 )
                 break
@@ -271,8 +274,8 @@ def run(ctx) -> list[dict]:
                 "figure": "sustained cloud rate the live node keeps up with (no drops)",
                 "value": best,
                 "unit": "Hz",
-                "target": ">= 10 Hz (OS1 rate)",
-                "note": f"tried {', '.join(f'{r:g}' for r in RATES)} Hz, {seconds:g} s each",
+                "target": ">= 10 Hz (the OS1's rate)",
+                "note": f"tried {', '.join(f'{r:g}' for r in rates)} Hz, {seconds:g} s each",
             }
         )
         rospy.signal_shutdown("benchmark done")

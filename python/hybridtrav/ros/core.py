@@ -76,6 +76,7 @@ class NodeCore:
         self._lidar_frame = params.lidar_frame
         self._camera_frame = params.camera_frame
         self._last_cloud_stamp = -np.inf
+        self._step_seconds: float | None = None  # replay: mapping + generation of the last cloud
         self._last_image_stamp = -np.inf
         self._newest_cloud_stamp = -np.inf
         self._unpaired: dict[str, dict[float, Any]] = {"image": {}, "labels": {}}
@@ -108,6 +109,8 @@ class NodeCore:
                 generations=live.generations,
                 pipeline_errors=live.errors,
             )
+        if self._step_seconds is not None:
+            stats["last_step_seconds"] = self._step_seconds
         stats["last_cloud_stamp"] = (
             float(self._last_cloud_stamp) if np.isfinite(self._last_cloud_stamp) else -1.0
         )
@@ -193,9 +196,12 @@ class NodeCore:
             self.live.submit(frame)
             return
         with self._lock:
+            start = time.perf_counter()
             self.pipeline.map_step(frame)
+            result = self.pipeline.generate()
+            self._step_seconds = time.perf_counter() - start  # the pipeline's share of the latency
             self.count("clouds_mapped")
-            self._on_map(self.pipeline.generate())
+            self._on_map(result)
 
     def _on_map(self, result: Any) -> None:
         publish_result(
