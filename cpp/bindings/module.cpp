@@ -7,4 +7,5 @@ PYBIND11_MODULE(_core, m) {
     hybridtrav::bindings::bind_grid_map(m);
     hybridtrav::bindings::bind_camera(m);
     hybridtrav::bindings::bind_semantic_projector(m);
+    hybridtrav::bindings::bind_elevation_mapper(m);
 }

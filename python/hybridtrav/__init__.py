@@ -21,6 +21,7 @@ _LAZY_EXPORTS: dict[str, str] = {
     "fuse_costs": "hybridtrav.fusion",
     "Frame": "hybridtrav.frame",
     "CameraCalibration": "hybridtrav.frame",
+    "ElevationMapper": "hybridtrav.elevation_mapper",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]
