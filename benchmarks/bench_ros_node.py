@@ -141,7 +141,7 @@ def _replay_latency(master, factory, cloud, count):
             sent = client.send(stamp, cloud, _pose(0.1 * k))
             client._wait(
                 lambda stamp=stamp: (
-                    stamp in client.arrivals and client.stats.get("last_cloud_stamp") == stamp
+                    stamp in client.arrivals and client.stats.get("last_step_stamp") == stamp
                 ),
                 30,
                 f"the map of cloud {k}",

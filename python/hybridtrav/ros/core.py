@@ -76,7 +76,7 @@ class NodeCore:
         self._lidar_frame = params.lidar_frame
         self._camera_frame = params.camera_frame
         self._last_cloud_stamp = -np.inf
-        self._step_seconds: float | None = None  # replay: mapping + generation of the last cloud
+        self._step: tuple[float, float] | None = None  # replay: (stamp, s of mapping + generation)
         self._last_image_stamp = -np.inf
         self._newest_cloud_stamp = -np.inf
         self._unpaired: dict[str, dict[float, Any]] = {"image": {}, "labels": {}}
@@ -109,8 +109,8 @@ class NodeCore:
                 generations=live.generations,
                 pipeline_errors=live.errors,
             )
-        if self._step_seconds is not None:
-            stats["last_step_seconds"] = self._step_seconds
+        if self._step is not None:
+            stats["last_step_stamp"], stats["last_step_seconds"] = self._step
         stats["last_cloud_stamp"] = (
             float(self._last_cloud_stamp) if np.isfinite(self._last_cloud_stamp) else -1.0
         )
@@ -199,7 +199,8 @@ class NodeCore:
             start = time.perf_counter()
             self.pipeline.map_step(frame)
             result = self.pipeline.generate()
-            self._step_seconds = time.perf_counter() - start  # the pipeline's share of the latency
+            # the pipeline's share of the latency, with the stamp it belongs to
+            self._step = (stamp, time.perf_counter() - start)
             self.count("clouds_mapped")
             self._on_map(result)
 
