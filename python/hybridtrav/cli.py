@@ -45,6 +45,14 @@ def main(
 from hybridtrav.smoke import smoke_command  # noqa: E402  (replaced by the pipeline demo)
 
 app.command("demo")(smoke_command)
+from hybridtrav.sim.cli import sim_command  # noqa: E402
+
+app.command("sim")(sim_command)
+from hybridtrav.segmentation.cli import evaluate_command, export_model_command, train_command  # noqa: E402
+
+app.command("train")(train_command)
+app.command("evaluate")(evaluate_command)
+app.command("export-model")(export_model_command)
 from hybridtrav.ros.command import CONTEXT as _ROS_CONTEXT, ros_node_command  # noqa: E402
 
 app.command("ros-node", context_settings=_ROS_CONTEXT)(ros_node_command)
