@@ -175,11 +175,8 @@ def _live_run(master, factory, cloud, rate, seconds, name):
                 settled, previous = time.monotonic(), current
             time.sleep(0.02)
         lost_in_transport = len(sent) - client.stats.get("clouds_received", 0)  # rospy's own queue
-        dropped = (
-            client.stats.get("dropped_clouds", 0)
-            + client.stats.get("stale_clouds", 0)
-            + lost_in_transport
-        )
+        by_node = client.stats.get("dropped_clouds", 0) + client.stats.get("stale_clouds", 0)
+        dropped = (by_node, lost_in_transport)
         latencies = [client.arrivals[s] - sent[s] for s in sent if s in client.arrivals]
         got_last = last in client.arrivals
     finally:
@@ -256,16 +253,18 @@ def run(ctx) -> list[dict]:
                         f"{1e3 * float(np.percentile(live, 95)):.0f} ms; the timer adds 0..100 ms",
                     }
                 )
-            if dropped == 0 and got_last:
+            by_node, in_transport = dropped
+            if by_node + in_transport == 0 and got_last:
                 best = rate
             else:
                 rows.append(
                     {
                         "figure": f"live node at {rate:g} Hz: clouds dropped",
-                        "value": float(dropped),
+                        "value": float(by_node + in_transport),
                         "unit": "clouds",
                         "target": "",
-                        "note": f"of {total} in {seconds:g} s (drop-oldest queue and rospy's queue)",
+                        "note": f"of {total} in {seconds:g} s: {by_node} by the node's drop-oldest "
+                        f"queue, {in_transport} before reaching it (rospy's queues)",
                     }
                 )
                 break
