@@ -100,9 +100,10 @@ def wait_for(condition, what: str, node: NodeProcess | None = None, timeout: flo
         if node is not None and not node.alive():
             pytest.fail(f"the node exited while waiting for {what}:\n{node.log()[-4000:]}")
         if time.monotonic() > deadline:
+            stats = getattr(getattr(node, "listener", None), "stats", None)
             pytest.fail(
                 f"timed out after {timeout} s waiting for {what}"
-                + (f"\nnode log:\n{node.log()[-4000:]}" if node else "")
+                + (f"\nnode log:\n{node.log()[-4000:]}\nlast ~stats: {stats}" if node else "")
             )
         time.sleep(0.01)
 
@@ -114,6 +115,7 @@ class Listener:
         self.maps: list = []
         self.stats: dict = {}
         self._lock = threading.Lock()
+        node.listener = self  # so that a failing wait can show the node's last counters
         self.subscribers = [
             rospy.Subscriber(node.topic("cost_map"), OccupancyGrid, self.maps.append),
             rospy.Subscriber(node.topic("stats"), String, self._on_stats),
@@ -229,6 +231,9 @@ def test_replay_node_publishes_the_offline_pipeline_map_for_every_frame(master):
             cloud = rm.points_to_pointcloud2(F, scene_points(pose), "lidar", stamp)
             pubs["tf"].publish(tf)
             pubs["info"].publish(rm.camera_info_message(F, K, np.zeros(5), W, H, "camera", stamp))
+            wait_for(  # topics are separate connections: the image could overtake its camera_info
+                lambda k=k: listener.count("camera_infos_received") > k, f"camera_info {k}", node
+            )
             pubs["labels"].publish(rm.numpy_to_image(F, label_image(), "mono8", "camera", stamp))
             pubs["image"].publish(rm.numpy_to_image(F, rgb, "rgb8", "camera", stamp))
             wait_for(
@@ -336,6 +341,7 @@ def test_live_node_with_odometry_drops_bad_inputs_counts_them_and_stops_on_sigin
             node,
         )
         pubs["info"].publish(rm.camera_info_message(F, K, np.zeros(5), W, H, "camera", t2))
+        wait_for(lambda: listener.count("camera_infos_received") == 1, "the camera_info", node)
         small = np.zeros((H // 2, W // 2), np.uint8)
         pubs["labels"].publish(rm.numpy_to_image(F, small, "mono8", "camera", t2))
         pubs["image"].publish(
@@ -358,3 +364,86 @@ def test_live_node_with_odometry_drops_bad_inputs_counts_them_and_stops_on_sigin
     log = node.log()
     assert code == 0, f"the node did not stop cleanly on SIGINT (exit code {code}):\n{log[-4000:]}"
     assert "node stopped" in log and "Traceback" not in log, log[-4000:]
+
+
+def test_real_rellis_frame_through_the_node_equals_the_offline_pipeline(master, rellis_sample_dir):
+    """The RELLIS-3D sample frame as a driver would publish it: the Ouster scan with NaN for
+    no-returns, the camera's JPEG as a CompressedImage, its label image, the real intrinsics, and
+    the camera extrinsic given as a parameter; replay mode, compared with Pipeline.process."""
+    import cv2
+    from hybridtrav.datasets.rellis3d import load_calibration, read_label_image, read_ouster_bin
+
+    calibration = load_calibration(rellis_sample_dir)
+    jpeg = next(rellis_sample_dir.glob("frame*.jpg"))
+    labels = read_label_image(jpeg.with_suffix(".png"))
+    scan = read_ouster_bin(rellis_sample_dir / "000104.bin")[:, :3].copy()
+    scan[~scan.any(axis=1)] = np.nan  # no-return points, as the Ouster driver publishes them
+    settings = {"segmentation": {"kind": "oracle"}}  # the default 640 x 400 mask: scaled camera
+    node = NodeProcess(
+        master,
+        "hybridtrav_rellis",
+        {
+            "mode": "replay",
+            "lidar_frame": "os1_lidar",
+            "transform_timeout": 5.0,
+            "image_topic": "/camera/image_raw/compressed",
+            "image_compressed": True,
+            "T_camera_lidar": calibration.T_camera_lidar.reshape(-1).tolist(),
+            "config_overrides": settings,
+        },
+        pythonpath=PYTHONPATH,
+    )
+    listener = Listener(node)
+    from sensor_msgs.msg import CompressedImage
+
+    pubs = publishers(
+        {
+            "tf": ("/tf", TFMessage),
+            "cloud": ("/points", PointCloud2),
+            "image": ("/camera/image_raw/compressed", CompressedImage),
+            "info": ("/camera/camera_info", CameraInfo),
+            "labels": ("/camera/labels", Image),
+        }
+    )
+    stamp, pose = 1581624663.25, lidar_pose(0.0, 0.0)
+    try:
+        wait_connected(pubs, node)
+        width, height = calibration.width, calibration.height
+        pubs["tf"].publish(
+            rm.transforms_to_tf_message(F, [StampedTransform("map", "os1_lidar", stamp, pose)])
+        )
+        header = rm.make_header(F, "pylon_camera", stamp)
+        compressed = F.make(
+            "sensor_msgs/msg/CompressedImage", header=header, format="jpeg", data=jpeg.read_bytes()
+        )
+        pubs["info"].publish(
+            rm.camera_info_message(
+                F, calibration.K, np.zeros(5), width, height, "pylon_camera", stamp
+            )
+        )
+        wait_for(lambda: listener.count("camera_infos_received") == 1, "the camera_info", node)
+        pubs["labels"].publish(rm.numpy_to_image(F, labels, "mono8", "pylon_camera", stamp))
+        pubs["image"].publish(compressed)
+        wait_for(lambda: listener.count("images_segmented") == 1, "the RELLIS image", node)
+        cloud = rm.points_to_pointcloud2(F, scan, "os1_lidar", stamp)
+        stamp = rm.header_stamp(cloud)  # a Unix-time stamp as it reads back from secs/nsecs
+        pubs["cloud"].publish(cloud)
+        received = wait_for(lambda: listener.map_at(stamp), "the RELLIS cost map", node)
+    finally:
+        listener.close()
+        assert node.interrupt() == 0, node.log()[-4000:]
+    from hybridtrav.pipeline import Pipeline
+    from hybridtrav.pipeline_config import load_pipeline_config
+
+    rgb = cv2.cvtColor(cv2.imread(str(jpeg)), cv2.COLOR_BGR2RGB)
+    camera = CameraCalibration(
+        calibration.K, np.zeros(5), width, height, calibration.T_camera_lidar
+    )
+    points = rm.pointcloud2_to_points(cloud).xyz
+    assert len(points) == np.count_nonzero(np.isfinite(scan).all(axis=1))
+    frame = Frame(
+        T_map_lidar=pose, stamp=stamp, points=points, image=rgb, labels=labels, camera=camera
+    )
+    result = Pipeline(load_pipeline_config(None, settings, use_environment=False)).process(frame)
+    assert_same_map(received, result)
+    assert np.count_nonzero(np.isfinite(result.grid["semantic_cost"])) > 1000

@@ -219,7 +219,10 @@ class NodeCore:
 
     # --- images ----------------------------------------------------------------------------------
     def on_camera_info(self, message: Any) -> None:
+        """The camera calibration; the newest one is used for every following image."""
         self._camera_info = message
+        if self.count("camera_infos_received") == 1 and self.live is None:
+            self.publish_stats()  # replay: say at once that images can be used from now on
 
     def on_image(self, message: Any) -> None:
         """A sensor_msgs/Image (colour)."""
