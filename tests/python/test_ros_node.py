@@ -34,6 +34,8 @@ if shutil.which("rosmaster") is None:
         "rosmaster is not installed (apt-get install python3-rosmaster; `make test` does)",
         allow_module_level=True,
     )
+# Debian's rospy 1.15 still calls Condition.notifyAll (deprecated since Python 3.10)
+pytestmark = pytest.mark.filterwarnings("ignore:notifyAll:DeprecationWarning")
 
 from hybridtrav.frame import CameraCalibration, Frame
 from hybridtrav.io import ros_messages as rm
