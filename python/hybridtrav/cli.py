@@ -56,3 +56,6 @@ from hybridtrav.segmentation.cli import evaluate_command, export_model_command, 
 app.command("train")(train_command)
 app.command("evaluate")(evaluate_command)
 app.command("export-model")(export_model_command)
+from hybridtrav.ros.command import CONTEXT as _ROS_CONTEXT, ros_node_command  # noqa: E402
+
+app.command("ros-node", context_settings=_ROS_CONTEXT)(ros_node_command)
