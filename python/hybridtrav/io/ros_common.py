@@ -64,8 +64,13 @@ def seconds_to_sec_nanosec(stamp: float) -> tuple[int, int]:
     """Split seconds into whole seconds and nanoseconds (rounded to the nearest nanosecond)."""
     if not np.isfinite(stamp) or stamp < 0:
         raise ValueError(f"stamp must be finite, non-negative seconds, got {stamp!r}")
-    total = int(round(float(stamp) * 1e9))
-    return total // 1_000_000_000, total % 1_000_000_000
+    # Split off the whole seconds first: stamp * 1e9 of a Unix-time stamp exceeds float64's exact
+    # integers and would be off by ~100 ns.
+    seconds = int(np.floor(stamp))
+    nanoseconds = int(round((float(stamp) - seconds) * 1e9))
+    if nanoseconds == 1_000_000_000:
+        seconds, nanoseconds = seconds + 1, 0
+    return seconds, nanoseconds
 
 
 def stamp_to_seconds(stamp: Any) -> float:
