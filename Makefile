@@ -66,7 +66,8 @@ test-sanitizers: deps
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  ctest --test-dir build/asan --output-on-failure -j $(JOBS)
 	cmake -S . -B build/tsan $(SANITIZER_CMAKE) -DHYBRIDTRAV_SANITIZER=thread
-	cmake --build build/tsan -j $(JOBS)
+	cmake --build build/tsan -j $(JOBS) --target $$(ninja -C build/tsan -t targets all | \
+	  sed -n 's/^\([a-z_]*concurrency[a-z_]*\): phony$$/\1/p' | grep -v '^cmake_' | sort -u)
 	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build/tsan --output-on-failure -L concurrency --no-tests=ignore
 
 # The installed C++ package, consumed by a separate CMake project that knows only find_package.
