@@ -74,6 +74,7 @@ def run_command(
     image_topic: Optional[str] = typer.Option(None, help="Bags: Image or CompressedImage topic."),
     camera_info_topic: Optional[str] = typer.Option(None, help="Bags: CameraInfo topic."),
     pose_topic: Optional[str] = typer.Option(None, help="Bags: Odometry/PoseWithCovarianceStamped topic, or 'tf'."),
+    rerun: bool = typer.Option(False, help="Also record run.rrd (needs the rerun extra)."),
 ) -> None:
     """Run the hybrid pipeline over a recorded sequence and write the cost maps, pictures and bags."""
     overrides: dict = {}
@@ -81,6 +82,8 @@ def run_command(
         overrides.setdefault("segmentation", {})["kind"] = segmenter
     if model:
         overrides.setdefault("segmentation", {})["model"] = str(model)
+    if rerun:
+        overrides["outputs"] = {"rerun": True}
     topics = {k: v for k, v in dict(cloud_topic=cloud_topic, image_topic=image_topic,
                                     camera_info_topic=camera_info_topic, pose_topic=pose_topic).items() if v}
     try:

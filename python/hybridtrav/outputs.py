@@ -1,11 +1,12 @@
 """Everything a run writes, each file atomically, into one output folder.
 
-Per frame: a Fig. 4 style picture (``frames/NNNNNN.png``) and the cost map in the bags
+Per frame: a Fig. 4 style picture (``frames/NNNNNN.png``), the cost map in the bags
 (``cost_map.bag`` for ROS 1, ``cost_map_ros2/`` for ROS 2: nav_msgs/OccupancyGrid and
-grid_map_msgs/GridMap). At the end: the nav2 map_server map of the last frame (``cost_map.yaml`` +
-image), all layers of the last frame (``layers.npz``), the animation (``drive.gif``) and optionally
-a rerun recording. A bag is published only when the run ends normally or is interrupted cleanly;
-files written for finished frames stay readable whatever happens later.
+grid_map_msgs/GridMap) and, with ``rerun: true``, the rerun recording ``run.rrd``. At the end: the
+nav2 map_server map of the last frame (``cost_map.yaml`` + image), all layers of the last frame
+(``layers.npz``) and the animation (``drive.gif``). A bag is published only when the run ends
+normally or is interrupted cleanly; files written for finished frames stay readable whatever
+happens later.
 """
 
 from __future__ import annotations
@@ -52,10 +53,15 @@ class RunOutputs:
         self.last: Optional[PipelineResult] = None
         self._frames = 0
         self._last_in_bags = -1
+        self._rerun = None
 
     def __enter__(self) -> "RunOutputs":
         from hybridtrav.io.bag_writer import CostMapBagWriter
 
+        if self.settings.rerun:
+            from hybridtrav.io.rerun_log import RerunRecording
+
+            self._rerun = RerunRecording(self.folder / "run.rrd")
         for kind in self.settings.bags:
             path = self.folder / ("cost_map.bag" if kind == "ros1" else "cost_map_ros2")
             try:
@@ -76,6 +82,8 @@ class RunOutputs:
             self._last_in_bags = self._frames
         self._frames += 1
         self.last = result
+        if self._rerun is not None:
+            self._rerun.log(index, result, image)
         if self.settings.pictures:
             from hybridtrav.io.figures import render_frame
 
@@ -93,6 +101,9 @@ class RunOutputs:
         for bag in self._bags:
             written[bag.path.name] = bag.close()
         self._bags.clear()
+        if self._rerun is not None:
+            written["rerun recording"] = self._rerun.close()
+            self._rerun = None
         if self.last is None:
             return written
         from hybridtrav.io.figures import render_frame, write_animation
@@ -118,3 +129,6 @@ class RunOutputs:
         for bag in self._bags:
             bag.abort()
         self._bags.clear()
+        if self._rerun is not None:
+            self._rerun.abort()
+            self._rerun = None
