@@ -36,7 +36,7 @@ def replay(source_path: Path, out: Path, config_path: Optional[Path], overrides:
     from hybridtrav.pipeline_config import load_pipeline_config
     from hybridtrav.pipeline_parts import make_footprint_checker
     from hybridtrav.planning import PlannerConfig
-    from hybridtrav.planning_goal import goal_ahead, plan_on_grid
+    from hybridtrav.planning_goal import footprint_predicate, goal_ahead, plan_on_grid
     from hybridtrav.runner import run_frames
 
     config = load_pipeline_config(config_path, overrides)
@@ -52,11 +52,13 @@ def replay(source_path: Path, out: Path, config_path: Optional[Path], overrides:
         if summary.last is not None:
             grid, pose = summary.last.grid, robot_pose_2d(summary.last.T_map_lidar)
             planner = PlannerConfig(**config.planner.model_dump())
-            goal_cell = goal_ahead(grid, pose, goal_distance, planner)
+            checker = make_footprint_checker(config)
+            ok = footprint_predicate(grid, checker)
+            goal_cell = goal_ahead(grid, pose, goal_distance, planner, acceptable=lambda r, c: ok(r, c, pose[2]))
             if goal_cell is not None:
                 goal = grid.position_of(*goal_cell)
                 try:
-                    path = plan_on_grid(grid, pose[:2], goal_cell, planner, make_footprint_checker(config))
+                    path = plan_on_grid(grid, pose[:2], goal_cell, planner, checker)
                 except ValueError as error:  # the robot left the map, say
                     log.warning("no plan: %s", error)
         summary.written = outputs.finish(path.positions if path is not None else None, goal, summary.last_image)

@@ -53,10 +53,11 @@ class FusionSettings(_Section):
 class PlannerSettings(_Section):
     """A* settings (see planning.PlannerConfig)."""
 
-    footprint_radius: float = Field(0.8, ge=0.0)
+    footprint_radius: float = Field(1.05, ge=0.0)
     cost_weight: float = Field(10.0, ge=0.0)
     unknown: Literal["lethal", "cost"] = "cost"
     unknown_cost: float = Field(0.5, ge=0.0, lt=1.0)
+    max_unknown_fraction: float = Field(0.3, ge=0.0, le=1.0)
 
 
 class OutputSettings(_Section):

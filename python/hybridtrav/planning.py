@@ -1,8 +1,10 @@
 """Terrain-aware A* on a fused cost map (8-connected, cost-weighted, footprint-aware).
 
-The robot is planned as a disc of radius ``footprint_radius`` (a conservative stand-in for its
-rectangle at any heading): a cell is blocked when any cell under the disc is lethal (cost >= 1) or,
-by the unknown policy, unknown; otherwise its traversal cost is the mean cost under the disc. The
+The robot is planned as a disc of radius ``footprint_radius`` (its circumscribed circle: a
+conservative stand-in for its rectangle at any heading): a cell is blocked when any cell under the
+disc is lethal (cost >= 1) or, by the unknown policy, unknown, or when more than
+``max_unknown_fraction`` of the disc is unknown; otherwise its traversal cost is the mean cost under
+the disc. The
 step cost between neighbouring cells is ``distance * (1 + cost_weight * mean_cost)``, so the planner
 trades path length against terrain cost; the heuristic (straight-line distance) stays admissible.
 After planning, every pose of the path is checked again with the exact footprint test (if given).
@@ -30,6 +32,7 @@ class PlannerConfig:
     cost_weight: float = 10.0
     unknown: UnknownPolicy = "cost"
     unknown_cost: float = 0.5
+    max_unknown_fraction: float = 1.0
 
     def __post_init__(self) -> None:
         if not (self.footprint_radius >= 0.0 and math.isfinite(self.footprint_radius)):
@@ -40,6 +43,8 @@ class PlannerConfig:
             raise ValueError(f"unknown policy must be 'lethal' or 'cost', got {self.unknown!r}")
         if not 0.0 <= self.unknown_cost < 1.0:
             raise ValueError(f"unknown_cost must lie in [0, 1), got {self.unknown_cost}")
+        if not 0.0 <= self.max_unknown_fraction <= 1.0:
+            raise ValueError(f"max_unknown_fraction must lie in [0, 1], got {self.max_unknown_fraction}")
 
 
 @dataclass
@@ -63,7 +68,8 @@ def _disc_offsets(radius_cells: float) -> list[tuple[int, int]]:
 
 
 def footprint_costs(cost: np.ndarray, resolution: float, config: PlannerConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Per cell: (blocked, mean cost under the footprint disc centred there). Map edges block."""
+    """Per cell: (blocked, mean cost under the footprint disc centred there). Map edges block, and
+    so does a disc whose unknown share exceeds ``max_unknown_fraction``."""
     if cost.ndim != 2:
         raise ValueError(f"cost map must be 2-D, got shape {cost.shape}")
     unknown = ~np.isfinite(cost)
@@ -74,12 +80,16 @@ def footprint_costs(cost: np.ndarray, resolution: float, config: PlannerConfig) 
     rows, cols = cost.shape
     padded_cost = np.pad(filled, reach, constant_values=1.0)
     padded_lethal = np.pad(lethal, reach, constant_values=True)  # outside the map is not drivable
+    padded_unknown = np.pad(unknown, reach, constant_values=True)
     total = np.zeros((rows, cols))
+    unknown_count = np.zeros((rows, cols))
     blocked = np.zeros((rows, cols), dtype=bool)
     for dr, dc in offsets:
         window = (slice(reach + dr, reach + dr + rows), slice(reach + dc, reach + dc + cols))
         total += padded_cost[window]
+        unknown_count += padded_unknown[window]
         blocked |= padded_lethal[window]
+    blocked |= unknown_count > config.max_unknown_fraction * len(offsets)
     return blocked, total / len(offsets)
 
 

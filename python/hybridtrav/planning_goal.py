@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from typing import Optional
+from typing import Callable, Optional
 
 import numpy as np
 
@@ -11,11 +11,21 @@ from hybridtrav.planning import PlannedPath, PlannerConfig, footprint_costs, pla
 
 
 def goal_ahead(grid, pose: tuple[float, float, float], distance: float, config: PlannerConfig,
-               layer: str = "fused_cost") -> Optional[tuple[int, int]]:
-    """The drivable known cell nearest to ``distance`` metres ahead of ``pose`` = (x, y, yaw)."""
+               layer: str = "fused_cost", acceptable: Optional[Callable[[int, int], bool]] = None,
+               tries: int = 400) -> Optional[tuple[int, int]]:
+    """The known cell reachable from the robot (8-connected through unblocked cells) nearest to
+    ``distance`` metres ahead of ``pose`` = (x, y, yaw); ``acceptable(row, col)`` (e.g. the exact
+    footprint check) must hold too, tried on the ``tries`` nearest candidates."""
+    import cv2
+
     cost = np.array(grid[layer])
     blocked, _ = footprint_costs(cost, grid.resolution, config)
-    candidates = np.argwhere(np.isfinite(cost) & ~blocked)
+    if not grid.contains_position(pose[0], pose[1]):
+        return None
+    start = grid.index_of(pose[0], pose[1])
+    _, component = cv2.connectedComponents((~blocked).astype(np.uint8), connectivity=8)
+    reachable = (component == component[start]) & ~blocked[start]
+    candidates = np.argwhere(np.isfinite(cost) & reachable)
     if not len(candidates):
         return None
     x, y, yaw = pose
@@ -23,8 +33,22 @@ def goal_ahead(grid, pose: tuple[float, float, float], distance: float, config: 
     x0, y0 = grid.position_of(0, 0)
     xs = x0 + grid.resolution * candidates[:, 1]
     ys = y0 + grid.resolution * candidates[:, 0]
-    best = int(np.argmin((xs - target[0]) ** 2 + (ys - target[1]) ** 2))
-    return int(candidates[best, 0]), int(candidates[best, 1])
+    order = np.argsort((xs - target[0]) ** 2 + (ys - target[1]) ** 2)[:tries]
+    for index in order:
+        row, col = int(candidates[index, 0]), int(candidates[index, 1])
+        if acceptable is None or acceptable(row, col):
+            return row, col
+    return None
+
+
+def footprint_predicate(grid, footprint_checker, layer: str = "fused_cost") -> Callable[[int, int, float], bool]:
+    """``ok(row, col, yaw)``: the robot's exact footprint at that cell is not lethal."""
+
+    def ok(row: int, col: int, yaw: float) -> bool:
+        x, y = grid.position_of(row, col)
+        return not footprint_checker.check(grid, (x, y, yaw), cost_layer=layer).lethal
+
+    return ok
 
 
 def plan_on_grid(grid, start_xy: tuple[float, float], goal_cell: tuple[int, int], config: PlannerConfig,
@@ -32,12 +56,6 @@ def plan_on_grid(grid, start_xy: tuple[float, float], goal_cell: tuple[int, int]
     """A* on ``layer`` of ``grid`` from the cell at ``start_xy`` to ``goal_cell``; every pose of the
     result is re-checked with ``footprint_checker`` (the robot's exact footprint) when given."""
     start = grid.index_of(*start_xy)
-
-    def footprint_ok(row: int, col: int, yaw: float) -> bool:
-        if footprint_checker is None:
-            return True
-        x, y = grid.position_of(row, col)
-        return not footprint_checker.check(grid, (x, y, yaw), cost_layer=layer).lethal
-
+    footprint_ok = footprint_predicate(grid, footprint_checker, layer) if footprint_checker is not None else None
     return plan_path(np.array(grid[layer]), grid.resolution, start, goal_cell, config,
                      position_of=grid.position_of, footprint_ok=footprint_ok)

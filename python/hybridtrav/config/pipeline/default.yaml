@@ -18,10 +18,11 @@ fusion:                   # t_f = alpha t_t + beta t_g (normalised), lethal wher
   beta: 0.5
   one_known: use_known    # where only one cost is known: use it (use_known) or leave unknown
 planner:
-  footprint_radius: 0.8   # m, disc that covers the robot at any heading
+  footprint_radius: 1.05  # m, circumscribed disc of the Warthog's 1.52 x 1.38 m: covers it at any heading
   cost_weight: 10.0       # step cost = distance * (1 + cost_weight * cost)
   unknown: cost           # unknown cells: lethal, or cost (unknown_cost)
   unknown_cost: 0.5
+  max_unknown_fraction: 0.3  # a pose seeing more unknown ground than this is blocked (as the footprint check)
 outputs:
   nav2_mode: trinary      # nav2 map_server image mode: trinary or scale
   occupied_thresh: 0.65
