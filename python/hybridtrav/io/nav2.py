@@ -145,6 +145,17 @@ def _occupancy_from_pixels(
     return values
 
 
+def _number(document: dict, key: str, yaml_path: Path) -> float:
+    """A finite number from the map YAML, or ValueError naming the key (fuzzing found text here)."""
+    try:
+        value = float(document[key])
+    except (TypeError, ValueError):
+        value = float("nan")
+    if not np.isfinite(value):
+        raise ValueError(f"{yaml_path}: {key} must be a finite number, got {document[key]!r}")
+    return value
+
+
 def read_nav2_map(yaml_path: str | os.PathLike[str]) -> Nav2Map:
     """Load a map_server YAML + image the way nav2's loader does (trinary and scale modes)."""
     import cv2
@@ -152,7 +163,10 @@ def read_nav2_map(yaml_path: str | os.PathLike[str]) -> Nav2Map:
     yaml_path = Path(yaml_path)
     if not yaml_path.is_file():
         raise FileNotFoundError(f"no map YAML at {yaml_path}")
-    document = yaml.safe_load(yaml_path.read_text())
+    try:
+        document = yaml.safe_load(yaml_path.read_text())
+    except yaml.YAMLError as error:
+        raise ValueError(f"{yaml_path} is not valid YAML: {error}") from None
     if not isinstance(document, dict):
         raise ValueError(f"{yaml_path} is not a map_server YAML mapping")
     missing = [
@@ -163,12 +177,21 @@ def read_nav2_map(yaml_path: str | os.PathLike[str]) -> Nav2Map:
     if missing:
         raise ValueError(f"{yaml_path} lacks the key(s) {missing}")
     mode = document.get("mode", "trinary")
-    occupied, free = float(document["occupied_thresh"]), float(document["free_thresh"])
+    occupied, free, resolution = (
+        _number(document, key, yaml_path) for key in ("occupied_thresh", "free_thresh", "resolution")
+    )
+    if not resolution > 0.0:
+        raise ValueError(f"{yaml_path}: resolution must be a positive number of metres, got {resolution}")
     if mode not in MODES:
         raise ValueError(f"{yaml_path}: mode {mode!r} is not supported; expected one of {MODES}")
-    origin = [float(v) for v in document["origin"]]
-    if len(origin) != 3:
+    try:
+        origin = [float(v) for v in document["origin"]]
+    except (TypeError, ValueError):
+        origin = []
+    if len(origin) != 3 or not np.isfinite(origin).all():
         raise ValueError(f"{yaml_path}: origin must be [x, y, yaw], got {document['origin']}")
+    if not isinstance(document["image"], str) or not document["image"]:
+        raise ValueError(f"{yaml_path}: image must be a file name, got {document['image']!r}")
     image_path = Path(document["image"])
     image_path = image_path if image_path.is_absolute() else yaml_path.parent / image_path
     image = cv2.imread(str(image_path), cv2.IMREAD_UNCHANGED)
@@ -179,7 +202,7 @@ def read_nav2_map(yaml_path: str | os.PathLike[str]) -> Nav2Map:
     values = _occupancy_from_pixels(image, mode, bool(document.get("negate", 0)), occupied, free)
     return Nav2Map(
         occupancy=np.ascontiguousarray(values[::-1]),
-        resolution=float(document["resolution"]),
+        resolution=resolution,
         origin=(origin[0], origin[1], origin[2]),
         mode=mode,
     )
