@@ -14,7 +14,7 @@ APT_PACKAGES  := build-essential cmake ninja-build pkg-config python3-dev python
                  libeigen3-dev libpcl-dev libopencv-dev libgtest-dev pybind11-dev
 DEMO_OUT      ?= out/demo
 
-.PHONY: help deps venv build test test-cpp test-sanitizers test-python test-consumer test-package bench demo clean
+.PHONY: help deps venv build test test-cpp test-sanitizers test-python test-consumer test-package test-fuzz fuzz bench demo clean
 
 help:
 	@echo "make demo   - set up everything and run the main job (outputs in $(DEMO_OUT))"
@@ -66,6 +66,12 @@ test-sanitizers: deps
 	cmake --build build/tsan -j $(JOBS)
 	TSAN_OPTIONS=halt_on_error=1 ctest --test-dir build/tsan --output-on-failure -L concurrency --no-tests=ignore
 
+# atheris harnesses (fuzz/), each for FUZZ_SECONDS from its seed corpus; fails on a crash. The
+# documented longer run: `$(PY) fuzz/run_all.py --seconds 120 --results benchmarks/results/fuzzing.json`.
+FUZZ_SECONDS ?= 8
+fuzz test-fuzz: build
+	$(PY) fuzz/run_all.py --seconds $(FUZZ_SECONDS)
+
 # The installed C++ package, consumed by a separate CMake project that knows only find_package.
 test-consumer: build
 	cmake --install $(BUILD_DIR) > /dev/null
@@ -83,7 +89,7 @@ test-python: build
 test-package: venv
 	tools/check_package.sh $(PYTHON_SYSTEM) $(TORCH_VERSION)
 
-test: test-cpp test-consumer test-python test-sanitizers test-package
+test: test-cpp test-consumer test-python test-sanitizers test-package test-fuzz
 
 bench: build
 	$(PY) benchmarks/run.py --build-dir $(BUILD_DIR) --results benchmarks/RESULTS.md

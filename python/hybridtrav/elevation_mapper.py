@@ -134,7 +134,10 @@ class ElevationMapperConfig(_Section):
     def from_yaml(cls, path: str | os.PathLike) -> ElevationMapperConfig:
         """Load a YAML file; fields it leaves out take the defaults. FileNotFoundError if missing."""
         with open(path, encoding="utf-8") as stream:
-            data = yaml.safe_load(stream)
+            try:
+                data = yaml.safe_load(stream)
+            except yaml.YAMLError as error:  # found by fuzz/fuzz_config.py
+                raise ValueError(f"{path}: not valid YAML ({error})") from None
         if data is None:
             data = {}
         if not isinstance(data, dict):

@@ -1,0 +1,38 @@
+# hybridtrav pipeline defaults. Every value here can be changed in a user file (`hybridtrav run
+# --config my.yaml`) or by an environment variable HYBRIDTRAV_<SECTION>__<FIELD>=value.
+robot: warthog            # geometry preset from config/robots/<name>.yaml (critical values, footprint)
+mapper:                   # ElevationMapper settings on top of config/mapper.yaml
+  preprocessing:
+    max_height: 0.45      # m above the LIDAR: a 1.5 m tall robot with its LIDAR at 1.05 m drives under
+                          # anything higher (tree canopies), so it must not become a wall in the 2.5D map
+geometry: {}              # overrides on top of the robot preset
+projection: {}            # SemanticProjector settings; empty = config/projection/default.yaml
+semantic_costs: null      # per-class cost YAML; null = config/semantic_costs.yaml
+segmentation:
+  kind: torchscript       # torchscript (a model from `hybridtrav export-model`), oracle (label images), none
+  model: null             # null = the demo model shipped in the package
+  mask_size: [640, 400]   # the network's output size; the camera is scaled to it
+  device: cpu
+fusion:                   # t_f = alpha t_t + beta t_g (normalised), lethal where either is lethal
+  alpha: 0.5
+  beta: 0.5
+  one_known: use_known    # where only one cost is known: use it (use_known) or leave unknown
+planner:
+  footprint_radius: 0.8   # m, disc that covers the robot at any heading
+  cost_weight: 10.0       # step cost = distance * (1 + cost_weight * cost)
+  unknown: cost           # unknown cells: lethal, or cost (unknown_cost)
+  unknown_cost: 0.5
+outputs:
+  nav2_mode: trinary      # nav2 map_server image mode: trinary or scale
+  occupied_thresh: 0.65
+  free_thresh: 0.196
+  bags: [ros1, ros2]      # cost-map bags to write
+  bag_every: 5            # every n-th frame's map goes into the bags (and the last frame's)
+  bag_layers: [elevation, geometric_cost, semantic_cost, fused_cost]  # grid_map_msgs/GridMap layers
+  pictures: true          # one Fig. 4 style picture per frame
+  animation: true         # GIF of the drive
+  rerun: false            # .rrd recording (needs the rerun extra)
+live:
+  generation_period: 0.2  # s between traversability-map generations (timer)
+  cloud_queue: 2          # clouds waiting for the mapper; the oldest is dropped beyond this
+  image_queue: 2
