@@ -37,7 +37,7 @@ def replay(source_path: Path, out: Path, config_path: Optional[Path], overrides:
     from hybridtrav.pipeline_parts import make_footprint_checker
     from hybridtrav.planning import PlannerConfig
     from hybridtrav.planning_goal import goal_ahead, plan_on_grid
-    from hybridtrav.runner import run_frames
+    from hybridtrav.runner import run_frames, stop_on_signals
 
     config = load_pipeline_config(config_path, overrides)
     frames = open_source(source_path, topics)
@@ -46,7 +46,8 @@ def replay(source_path: Path, out: Path, config_path: Optional[Path], overrides:
         len(frames) if hasattr(frames, "__len__") else max_frames)
     outputs = RunOutputs(out, config.outputs)
     progress, on_frame = _progress(total, "hybridtrav")
-    with outputs, progress:
+    # signals stay caught until the end-of-run files are written (run_frames reports the interrupt)
+    with stop_on_signals(), outputs, progress:
         summary = run_frames(frames, pipeline, outputs, max_frames, on_frame)
         path = goal = None
         if summary.last is not None:
