@@ -22,6 +22,10 @@ import tempfile
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+# Findings of these harnesses, fixed in the owning module (also recorded in docs/reliability.md).
+FOUND_AND_FIXED = [
+    "fuzz_config: ElevationMapperConfig.from_yaml let yaml.YAMLError escape on invalid YAML (now ValueError)",
+]
 EXECUTIONS = re.compile(r"stat::number_of_executed_units:\s*(\d+)")
 
 
@@ -62,6 +66,8 @@ def results_record(results: list[dict], seconds: int) -> dict:
     ]
     rows.append({"figure": "harnesses that crashed", "value": sum(r["crashed"] for r in results),
                  "unit": "harnesses", "target": "0", "note": f"{len(results)} harnesses, atheris"})
+    rows.append({"figure": "crashes found and fixed", "value": len(FOUND_AND_FIXED), "unit": "findings",
+                 "target": "", "note": "; ".join(FOUND_AND_FIXED)})
     return {
         "name": "fuzzing",
         "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),

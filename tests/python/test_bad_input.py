@@ -54,6 +54,16 @@ def mapper_with_scan() -> ElevationMapper:
     return mapper
 
 
+def strict_mapper_row(call):
+    """A mapper told not to drop non-finite points: they are refused instead."""
+    def setup(_tmp):
+        mapper = ElevationMapper({"length_x": 10, "length_y": 10, "resolution": 0.5,
+                                  "preprocessing": {"drop_nonfinite": False}})
+        mapper.integrate(ground(), E)
+        return (lambda: call(mapper)), (lambda: map_state(mapper))
+    return setup
+
+
 def map_state(mapper: ElevationMapper):
     snap = mapper.map
     return mapper.scan_count, snap.center, {name: snap[name].tobytes() for name in snap.layers}
@@ -161,6 +171,8 @@ def config_core(resolution):
 
 ROWS = [
     # id, setup, exception, message fragment
+    ("NaN points, drop_nonfinite off", strict_mapper_row(lambda m: m.integrate(np.vstack([ground(), [[np.nan, 0, -1.5]]]).astype(np.float32), E)), ValueError, "1 rows with NaN/inf"),
+    ("inf points, drop_nonfinite off", strict_mapper_row(lambda m: m.integrate(np.vstack([ground(), [[np.inf, 0, -1.5]]]).astype(np.float32), E)), ValueError, "1 rows with NaN/inf"),
     ("points wrong shape", mapper_row(lambda m: m.integrate(np.zeros((5, 2), np.float32), E)), ValueError, r"shape \(N, 3\)"),
     ("points 1-D", mapper_row(lambda m: m.integrate(np.zeros(6, np.float32), E)), ValueError, r"shape \(N, 3\)"),
     ("points float64", mapper_row(lambda m: m.integrate(ground().astype(np.float64), E)), TypeError, "dtype float32"),
