@@ -1,6 +1,7 @@
 """Fuzz ``load_calibration``: camera_info.txt and transforms.yaml from the fuzz bytes."""
 
 import atheris
+import numpy as np
 
 import common
 
@@ -21,7 +22,7 @@ def test_one_input(data: bytes) -> None:
     # accepted: the result must be a proper calibration
     assert calibration.K[0, 0] > 0 and calibration.K[1, 1] > 0
     R = calibration.T_camera_lidar[:3, :3]
-    assert abs(abs(float(__import__("numpy").linalg.det(R))) - 1.0) < 1e-6
+    assert abs(float(np.linalg.det(R)) - 1.0) < 1e-6
 
 
 if __name__ == "__main__":

@@ -38,8 +38,9 @@ def run_harness(name: str, seconds: int, artifacts: Path) -> dict:
     """Fuzz one harness for ``seconds``; returns its executions, crash flag and the output tail."""
     artifacts.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"fuzz-{name}-") as work:
+        corpus = HERE / "corpus" / name
         command = [
-            sys.executable, str(HERE / f"fuzz_{name}.py"), work, str(HERE / "corpus" / name),
+            sys.executable, str(HERE / f"fuzz_{name}.py"), work, *([str(corpus)] if corpus.is_dir() else []),
             f"-max_total_time={seconds}", "-print_final_stats=1", "-timeout=20", "-rss_limit_mb=4096",
             f"-artifact_prefix={artifacts}/{name}-",
         ]
