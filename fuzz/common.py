@@ -7,7 +7,9 @@ input, anything else (another exception, a crash, a hang) is a finding.
 
 from __future__ import annotations
 
+import atexit
 import os
+import shutil
 import sys
 import tempfile
 from pathlib import Path
@@ -17,7 +19,14 @@ sys.path.insert(0, str(REPO / "python"))
 
 REFUSALS: tuple[type[BaseException], ...] = (ValueError, TypeError, KeyError, FileNotFoundError)
 
-_SCRATCH = Path(tempfile.mkdtemp(prefix="hybridtrav-fuzz-"))
+# run_all.py hands each harness a folder it removes afterwards (libFuzzer ends with _exit, so atexit
+# clean-up does not run after a fuzzing session; it does when a harness is run by hand).
+if os.environ.get("HYBRIDTRAV_FUZZ_SCRATCH"):
+    _SCRATCH = Path(os.environ["HYBRIDTRAV_FUZZ_SCRATCH"])
+    _SCRATCH.mkdir(parents=True, exist_ok=True)
+else:
+    _SCRATCH = Path(tempfile.mkdtemp(prefix="hybridtrav-fuzz-"))
+    atexit.register(shutil.rmtree, _SCRATCH, ignore_errors=True)
 
 
 def scratch_file(name: str, data: bytes) -> Path:

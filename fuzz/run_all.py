@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import json
+import os
 import re
 import subprocess
 import sys
@@ -25,6 +26,7 @@ HERE = Path(__file__).resolve().parent
 # Findings of these harnesses, fixed in the owning module (also recorded in docs/reliability.md).
 FOUND_AND_FIXED = [
     "fuzz_config: ElevationMapperConfig.from_yaml let yaml.YAMLError escape on invalid YAML (now ValueError)",
+    "fuzz_ros_messages: a PointCloud2 x/y/z field with count > 1 gave an IndexError (or a mis-shaped cloud; now ValueError)",
 ]
 EXECUTIONS = re.compile(r"stat::number_of_executed_units:\s*(\d+)")
 
@@ -44,7 +46,8 @@ def run_harness(name: str, seconds: int, artifacts: Path) -> dict:
             f"-max_total_time={seconds}", "-print_final_stats=1", "-timeout=20", "-rss_limit_mb=4096",
             f"-artifact_prefix={artifacts}/{name}-",
         ]
-        process = subprocess.run(command, capture_output=True, text=True, timeout=seconds + 120)
+        env = dict(os.environ, HYBRIDTRAV_FUZZ_SCRATCH=str(Path(work) / "scratch"))
+        process = subprocess.run(command, capture_output=True, text=True, timeout=seconds + 120, env=env)
     output = process.stdout + process.stderr
     found = EXECUTIONS.findall(output)
     return {

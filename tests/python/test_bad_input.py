@@ -134,8 +134,9 @@ def saved_output_row(write_bad):
     return setup
 
 
-def pointcloud(data: bytes, width=2, row_step=24):
-    fields = [types.SimpleNamespace(name=n, offset=4 * i, datatype=7, count=1) for i, n in enumerate("xyz")]
+def pointcloud(data: bytes, width=2, row_step=24, fields_count=1):
+    fields = [types.SimpleNamespace(name=n, offset=4 * i, datatype=7, count=fields_count if n == "x" else 1)
+              for i, n in enumerate("xyz")]
     return types.SimpleNamespace(height=1, width=width, point_step=12, row_step=row_step,
                                  is_bigendian=False, fields=fields, data=data)
 
@@ -243,6 +244,7 @@ ROWS = [
     ("model a torch.save dict", lambda tmp: ((lambda: TorchScriptSegmenter(checkpoint_with_code(tmp))), None), ValueError, "not a TorchScript model"),
     ("checkpoint needing full unpickler", lambda tmp: ((lambda: load_checkpoint(checkpoint_with_code(tmp))), None), ValueError, "weights-only"),
     ("PointCloud2 short data", plain(lambda: pointcloud2_to_points(pointcloud(b"\0" * 20))), ValueError, "expected height \\* row_step"),
+    ("PointCloud2 x with count 2", plain(lambda: pointcloud2_to_points(pointcloud(b"\0" * 24, fields_count=2))), ValueError, "count > 1"),
     ("PointCloud2 row_step small", plain(lambda: pointcloud2_to_points(pointcloud(b"\0" * 24, row_step=12))), ValueError, "row_step 12 is smaller"),
     ("Image short data", plain(lambda: image_to_numpy(image_msg(b"\0" * 5))), ValueError, "expected height \\* step"),
     ("Image unknown encoding", plain(lambda: image_to_numpy(image_msg(b"\0" * 12, encoding="yuv9"))), ValueError, "unsupported image encoding"),
