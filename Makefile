@@ -74,7 +74,7 @@ test-sanitizers: deps
 # documented longer run: `$(PY) fuzz/run_all.py --seconds 120 --results benchmarks/results/fuzzing.json`.
 FUZZ_SECONDS ?= 8
 fuzz test-fuzz: build
-	$(PY) fuzz/run_all.py --seconds $(FUZZ_SECONDS)
+	$(PY) fuzz/run_all.py --seconds $(FUZZ_SECONDS) --seed 1
 
 # The installed C++ package, consumed by a separate CMake project that knows only find_package.
 test-consumer: build

@@ -27,6 +27,7 @@ HERE = Path(__file__).resolve().parent
 FOUND_AND_FIXED = [
     "fuzz_config: ElevationMapperConfig.from_yaml let yaml.YAMLError escape on invalid YAML (now ValueError)",
     "fuzz_ros_messages: a PointCloud2 x/y/z field with count > 1 gave an IndexError (or a mis-shaped cloud; now ValueError)",
+    "fuzz_npz: an archive member that is not a .npy file came back as bytes and gave an AttributeError (now ValueError)",
 ]
 EXECUTIONS = re.compile(r"stat::number_of_executed_units:\s*(\d+)")
 
@@ -36,7 +37,7 @@ def harnesses() -> list[str]:
     return sorted(p.stem.removeprefix("fuzz_") for p in HERE.glob("fuzz_*.py"))
 
 
-def run_harness(name: str, seconds: int, artifacts: Path) -> dict:
+def run_harness(name: str, seconds: int, artifacts: Path, seed: int | None = None) -> dict:
     """Fuzz one harness for ``seconds``; returns its executions, crash flag and the output tail."""
     artifacts.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory(prefix=f"fuzz-{name}-") as work:
@@ -44,7 +45,7 @@ def run_harness(name: str, seconds: int, artifacts: Path) -> dict:
         command = [
             sys.executable, str(HERE / f"fuzz_{name}.py"), work, *([str(corpus)] if corpus.is_dir() else []),
             f"-max_total_time={seconds}", "-print_final_stats=1", "-timeout=20", "-rss_limit_mb=4096",
-            f"-artifact_prefix={artifacts}/{name}-",
+            f"-artifact_prefix={artifacts}/{name}-", *([f"-seed={seed}"] if seed is not None else []),
         ]
         env = dict(os.environ, HYBRIDTRAV_FUZZ_SCRATCH=str(Path(work) / "scratch"))
         process = subprocess.run(command, capture_output=True, text=True, timeout=seconds + 120, env=env)
@@ -86,6 +87,7 @@ def main() -> int:
     parser.add_argument("--only", action="append", help="run only these harnesses (repeatable)")
     parser.add_argument("--artifacts", type=Path, default=Path(tempfile.gettempdir()) / "hybridtrav-fuzz")
     parser.add_argument("--results", type=Path, help="write the figures as a results JSON here")
+    parser.add_argument("--seed", type=int, help="libFuzzer seed (CI passes one, so a run is repeatable)")
     args = parser.parse_args()
     names = args.only or harnesses()
     unknown = sorted(set(names) - set(harnesses()))
@@ -94,7 +96,7 @@ def main() -> int:
         return 2
     results = []
     for name in names:
-        result = run_harness(name, args.seconds, args.artifacts)
+        result = run_harness(name, args.seconds, args.artifacts, args.seed)
         results.append(result)
         status = "CRASH" if result["crashed"] else "ok"
         print(f"fuzz_{name:<14} {result['executions']:>10} executions  {status}", flush=True)

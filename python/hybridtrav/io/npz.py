@@ -95,6 +95,19 @@ def load_grid_npz(path: str | os.PathLike[str]) -> LoadedGrid:
             data = {key: archive[key] for key in _KEYS}
         except Exception as error:  # a damaged member (zlib / zipfile errors)
             raise ValueError(f"cannot read grid archive {path}: {error}") from error
+    # numpy hands back raw bytes for a member that is not a .npy file (found by fuzz_npz)
+    not_arrays = [key for key, value in data.items() if not isinstance(value, np.ndarray)]
+    if not_arrays:
+        raise ValueError(f"{path} is not a hybridtrav grid archive: members {not_arrays} are not arrays")
+    try:
+        return _rebuild(path, data)
+    except (TypeError, IndexError) as error:  # members of the wrong shape or kind
+        raise ValueError(f"{path}: malformed grid archive member: {error}") from None
+
+
+def _rebuild(path: Path, data: dict) -> LoadedGrid:
+    from hybridtrav import GridMap
+
     if int(data["format_version"]) != FORMAT_VERSION:
         raise ValueError(
             f"{path} has format version {int(data['format_version'])}, expected {FORMAT_VERSION}"
