@@ -27,7 +27,7 @@ def _stream(folder: Path, frames: int):
 
 
 def _model(folder: Path) -> Path:
-    from hybridtrav.pipeline_parts import demo_model_path
+    from hybridtrav.pipeline.build import demo_model_path
 
     if demo_model_path().is_file():
         return demo_model_path()
@@ -38,8 +38,8 @@ def _model(folder: Path) -> Path:
 
 
 def _replay(frames, kind: str, model: Path | None):
-    from hybridtrav.pipeline import Pipeline
-    from hybridtrav.pipeline_config import load_pipeline_config
+    from hybridtrav.pipeline.pipeline import Pipeline
+    from hybridtrav.config.settings import load_pipeline_config
 
     overrides = {"segmentation": {"kind": kind, "model": str(model) if model else None}}
     pipeline = Pipeline(load_pipeline_config(overrides=overrides, use_environment=False))

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from hybridtrav import ontology
+from hybridtrav.semantics import ontology
 from hybridtrav.sim import (
     Appearance,
     PinholeCamera,

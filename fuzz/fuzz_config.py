@@ -5,8 +5,8 @@ import atheris
 import common
 
 with atheris.instrument_imports(include=["hybridtrav"]):
-    from hybridtrav.elevation_mapper import ElevationMapperConfig
-    from hybridtrav.pipeline_config import load_pipeline_config
+    from hybridtrav.mapping.elevation_mapper import ElevationMapperConfig
+    from hybridtrav.config.settings import load_pipeline_config
 
 
 def test_one_input(data: bytes) -> None:

@@ -17,36 +17,54 @@ _LAZY_EXPORTS: dict[str, str] = {
     "GridMap": "hybridtrav._core",
     "rectangle_footprint": "hybridtrav._core",
     "PinholeCamera": "hybridtrav._core",
-    "SemanticProjector": "hybridtrav.semantic_projector",
-    "fuse_costs": "hybridtrav.fusion",
-    "Frame": "hybridtrav.frame",
-    "CameraCalibration": "hybridtrav.frame",
-    "ElevationMapper": "hybridtrav.elevation_mapper",
-    "GeometricTraversability": "hybridtrav.geometric_traversability",
-    "GeometricTraversabilityConfig": "hybridtrav.geometric_traversability",
-    "RobotPreset": "hybridtrav.geometric_traversability",
-    "load_robot_preset": "hybridtrav.geometric_traversability",
-    "BelloneTraversability": "hybridtrav.bellone_traversability",
-    "cost_from_traversability": "hybridtrav.bellone_traversability",
-    "unevenness_point_descriptor": "hybridtrav.bellone_traversability",
-    "FootprintChecker": "hybridtrav.footprint_check",
+    "SemanticProjector": "hybridtrav.semantics.projector",
+    "fuse_costs": "hybridtrav.semantics.fusion",
+    "ontology": "hybridtrav.semantics.ontology",
+    "Frame": "hybridtrav.pipeline.frame",
+    "CameraCalibration": "hybridtrav.pipeline.frame",
+    "ElevationMapper": "hybridtrav.mapping.elevation_mapper",
+    "GeometricTraversability": "hybridtrav.geometry.traversability",
+    "GeometricTraversabilityConfig": "hybridtrav.geometry.traversability",
+    "RobotPreset": "hybridtrav.geometry.robots",
+    "load_robot_preset": "hybridtrav.geometry.robots",
+    "BelloneTraversability": "hybridtrav.geometry.bellone",
+    "cost_from_traversability": "hybridtrav.geometry.bellone",
+    "unevenness_point_descriptor": "hybridtrav.geometry.bellone",
+    "FootprintChecker": "hybridtrav.geometry.footprint_check",
     "ERFNet": "hybridtrav.segmentation",
     "Segmenter": "hybridtrav.segmentation",
     "TorchScriptSegmenter": "hybridtrav.segmentation",
     "OracleSegmenter": "hybridtrav.segmentation",
+    "Pipeline": "hybridtrav.pipeline.pipeline",
+    "PipelineConfig": "hybridtrav.config.settings",
+    "load_pipeline_config": "hybridtrav.config.settings",
+    "replay": "hybridtrav.pipeline.runner",
 }
 
 __all__ = ["__version__", *_LAZY_EXPORTS]
 
 
-def __getattr__(name: str) -> Any:
-    module_name = _LAZY_EXPORTS.get(name)
-    if module_name is None:
-        raise AttributeError(f"module 'hybridtrav' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module_name), name)
-    globals()[name] = value  # cache: later look-ups skip __getattr__
-    return value
+def lazy_exports(package: str, exports: dict[str, str]):
+    """``(__getattr__, __dir__)`` for a package whose public names load on first use.
+
+    ``exports`` maps each public name to the module defining it. Used here and by the stage packages
+    (``hybridtrav.pipeline`` ...), so that importing one module of a stage never loads the others.
+    """
+    namespace = importlib.import_module(package).__dict__
+
+    def getattr_(name: str) -> Any:
+        module_name = exports.get(name)
+        if module_name is None:
+            raise AttributeError(f"module {package!r} has no attribute {name!r}")
+        module = importlib.import_module(module_name)
+        value = module if module_name.endswith(f".{name}") else getattr(module, name)  # a submodule itself
+        namespace[name] = value  # cache: later look-ups skip __getattr__
+        return value
+
+    def dir_() -> list[str]:
+        return sorted(set(namespace.get("__all__", ())) | set(exports))
+
+    return getattr_, dir_
 
 
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY_EXPORTS)

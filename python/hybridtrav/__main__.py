@@ -1,5 +1,5 @@
 """`python -m hybridtrav` runs the command line interface."""
 
-from hybridtrav.cli import app
+from hybridtrav.cli.app import app
 
 app(prog_name="hybridtrav")

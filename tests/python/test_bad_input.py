@@ -20,17 +20,17 @@ import torch
 from hybridtrav import CameraCalibration, ElevationMapper, Frame, GridMap, PinholeCamera
 from hybridtrav import SemanticProjector
 from hybridtrav._core import MapperConfig
+from hybridtrav.config.loading import SettingsError
+from hybridtrav.config.settings import load_pipeline_config
 from hybridtrav.datasets.rellis3d import load_calibration, read_label_image, read_ouster_bin
 from hybridtrav.datasets.rellis3d_sequence import _read_image
-from hybridtrav.elevation_mapper import ElevationMapperConfig
 from hybridtrav.io.nav2 import read_nav2_map, write_nav2_map
 from hybridtrav.io.npz import load_grid_npz, save_grid_npz
 from hybridtrav.io.ros_image import image_to_numpy
 from hybridtrav.io.ros_pointcloud import pointcloud2_to_points
-from hybridtrav.pipeline_config import load_pipeline_config
+from hybridtrav.mapping.elevation_mapper import ElevationMapperConfig
 from hybridtrav.segmentation.checkpoint import load_checkpoint
 from hybridtrav.segmentation.segmenter import TorchScriptSegmenter, check_image
-from hybridtrav.settings import SettingsError
 
 E = np.eye(4)
 SCALED = np.diag([2.0, 1.0, 1.0, 1.0])

@@ -1,5 +1,5 @@
 # hybridtrav elevation mapper: defaults (the same numbers as the C++ MapperConfig and the pydantic
-# model in hybridtrav/elevation_mapper.py; docs/elevation_mapping.md explains each).
+# model in hybridtrav/mapping/elevation_mapper.py; docs/elevation_mapping.md explains each).
 length_x: 40.0          # m
 length_y: 40.0          # m
 resolution: 0.1         # m per cell

@@ -2,7 +2,7 @@
 # `lethal` is written as 1.0. Classes listed under `no_update` never change a map cell (they say
 # nothing about the ground). Values marked "seed" come from the hybrid framework paper; the others
 # are our choices, with the reason beside each (GANav's traversability groups and the notes in
-# shared/research/erfnet_rellis.md section 4). Loaded and validated by hybridtrav.semantic_costs:
+# shared/research/erfnet_rellis.md section 4). Loaded and validated by hybridtrav.semantics.costs:
 # every class of the ontology must appear exactly once, under `costs` or under `no_update`.
 costs:
   grass: 0.1      # seed: the paper's preferred terrain (GANav "rough")

@@ -28,7 +28,7 @@ import numpy as np
 import yaml
 
 from hybridtrav.datasets.rellis3d import load_calibration, read_label_image, read_ouster_bin
-from hybridtrav.frame import CameraCalibration, Frame
+from hybridtrav.pipeline.frame import CameraCalibration, Frame
 
 _IMAGE_DIR, _LABEL_DIR, _SCAN_DIR = "pylon_camera_node", "pylon_camera_node_label_id", "os1_cloud_node_kitti_bin"
 _IMAGE_STEM = re.compile(r"^frame(\d+)-(\d+)_(\d+)$")

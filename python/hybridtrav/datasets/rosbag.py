@@ -21,10 +21,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from hybridtrav.frame import CameraCalibration, Frame
 from hybridtrav.io import ros_messages as rm
 from hybridtrav.io.bag_reader import BagContents, open_bag, select_topics
 from hybridtrav.io.transform_buffer import TransformError
+from hybridtrav.pipeline.frame import CameraCalibration, Frame
 
 log = logging.getLogger(__name__)
 

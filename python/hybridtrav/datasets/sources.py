@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Iterable, Optional
 
-from hybridtrav.frame import Frame
+from hybridtrav.pipeline.frame import Frame
 
 
 def is_bag(path: Path) -> bool:

@@ -18,6 +18,7 @@ from hybridtrav.io.atomic import atomic_output
 from hybridtrav.io.ros_common import seconds_to_sec_nanosec
 from hybridtrav.io.ros_maps import grid_to_grid_map_message, grid_to_occupancy_grid
 from hybridtrav.io.ros_types import factory_for, require_rosbags
+from hybridtrav.layers import FUSED_COST
 
 STORAGES = ("ros1", "mcap", "sqlite3")
 OCCUPANCY_TYPE = "nav_msgs/msg/OccupancyGrid"
@@ -35,7 +36,7 @@ class CostMapBagWriter:
         self,
         path: str | os.PathLike[str],
         storage: str | None = None,
-        cost_layer: str = "fused_cost",
+        cost_layer: str = FUSED_COST,
         occupancy_topic: str = "/hybridtrav/cost_map",
         grid_map_topic: str = "/hybridtrav/grid_map",
         frame_id: str = "map",

@@ -15,8 +15,8 @@ from typing import Optional, Sequence
 
 import numpy as np
 
-from hybridtrav import ontology
 from hybridtrav.io.atomic import atomic_write
+from hybridtrav.semantics import ontology
 
 
 @dataclass

@@ -24,6 +24,7 @@ import yaml
 
 from hybridtrav.io.atomic import atomic_write
 from hybridtrav.io.ros_maps import UNKNOWN, cost_to_occupancy
+from hybridtrav.layers import FUSED_COST
 
 MODES = ("trinary", "scale")
 
@@ -77,7 +78,7 @@ def _occupancy_to_pixels(v: np.ndarray, mode: str, occupied: float, free: float)
 def write_nav2_map(
     yaml_path: str | os.PathLike[str],
     grid: Any,
-    layer: str = "fused_cost",
+    layer: str = FUSED_COST,
     mode: str = "trinary",
     occupied_thresh: float = 0.65,
     free_thresh: float = 0.196,

@@ -14,7 +14,8 @@ from typing import Optional
 
 import numpy as np
 
-from hybridtrav import ontology
+from hybridtrav.layers import ELEVATION, FUSED_COST
+from hybridtrav.semantics import ontology
 
 
 def _require_rerun():
@@ -48,9 +49,9 @@ class RerunRecording:
             stream.log("camera/image", rr.Image(image))
         if result.mask is not None:
             stream.log("camera/mask", rr.SegmentationImage(result.mask))
-        cost = np.array(grid["fused_cost"])
+        cost = np.array(grid[FUSED_COST])
         stream.log("map/fused_cost", rr.Image(np.flipud(np.nan_to_num(cost, nan=-0.1))))
-        elevation = np.array(grid["elevation"])
+        elevation = np.array(grid[ELEVATION])
         known = np.isfinite(elevation) & np.isfinite(cost)
         rows, cols = np.nonzero(known)
         x0, y0 = grid.position_of(0, 0)

@@ -13,8 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from hybridtrav.frame import check_covariance, check_rigid_transform
 from hybridtrav.io.ros_common import MessageFactory, header_stamp, make_header
+from hybridtrav.pipeline.frame import check_covariance, check_rigid_transform
 
 
 @dataclass(frozen=True)

@@ -10,8 +10,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from hybridtrav.frame import CameraCalibration
 from hybridtrav.io.ros_common import MessageFactory, byte_array, field, make_header
+from hybridtrav.pipeline.frame import CameraCalibration
 
 # Image encoding -> (numpy type code, channels)
 IMAGE_ENCODINGS = {

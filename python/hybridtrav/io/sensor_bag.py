@@ -15,10 +15,10 @@ from pathlib import Path
 
 import numpy as np
 
-from hybridtrav.frame import Frame, check_rigid_transform
 from hybridtrav.io import ros_messages as rm
 from hybridtrav.io.atomic import atomic_output
 from hybridtrav.io.ros_types import factory_for, require_rosbags
+from hybridtrav.pipeline.frame import Frame, check_rigid_transform
 
 
 @dataclass

@@ -27,9 +27,9 @@ from typing import Any
 
 import numpy as np
 
-from hybridtrav.frame import Frame
 from hybridtrav.io import ros_messages as rm
 from hybridtrav.io.transform_buffer import TransformError
+from hybridtrav.pipeline.frame import Frame
 from hybridtrav.ros.outputs import Publish, publish_result
 from hybridtrav.ros.params import NodeParams
 from hybridtrav.ros.pose_history import PoseHistory
@@ -83,7 +83,7 @@ class NodeCore:
         self._needs_labels = pipeline.config.segmentation.kind == "oracle"
         self.live = None
         if params.mode == "live":
-            from hybridtrav.live import LivePipeline
+            from hybridtrav.pipeline.live import LivePipeline
 
             self.live = LivePipeline(pipeline, self._on_map)
 

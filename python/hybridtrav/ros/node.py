@@ -57,8 +57,8 @@ def _tf_lookup(buffer: Any) -> Callable[[str, str, float, float], np.ndarray]:
 
 def build_pipeline(params: NodeParams) -> Any:
     """The Pipeline of the project's YAML configuration (`~config`, `~config_overrides`)."""
-    from hybridtrav.pipeline import Pipeline
-    from hybridtrav.pipeline_config import load_pipeline_config
+    from hybridtrav.pipeline.pipeline import Pipeline
+    from hybridtrav.config.settings import load_pipeline_config
 
     overrides = dict(params.config_overrides)
     if params.generation_period is not None:

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from hybridtrav.io.ros_messages import grid_to_occupancy_grid, numpy_to_image, points_to_pointcloud2
+from hybridtrav.layers import ELEVATION
 
 Publish = Callable[[str, Callable[[], Any]], None]
 OUTPUT_NAMES = (
@@ -40,7 +41,7 @@ def cell_centres(grid: Any) -> tuple[np.ndarray, np.ndarray]:
 def layer_cloud(factory: Any, grid: Any, value_layer: str, frame_id: str, stamp: float) -> Any:
     """PointCloud2 of the cells where both elevation and `value_layer` are known."""
     x, y = cell_centres(grid)
-    elevation = np.asarray(grid["elevation"], dtype=np.float32)
+    elevation = np.asarray(grid[ELEVATION], dtype=np.float32)
     values = np.asarray(grid[value_layer], dtype=np.float32)
     known = np.isfinite(elevation) & np.isfinite(values)
     xyz = np.stack([x[known], y[known], elevation[known]], axis=1).astype(np.float32)
@@ -52,13 +53,13 @@ def publish_result(
 ) -> None:
     """Hand every output of `result` to `publish(name, build)`; `build` makes the message lazily,
     so that outputs nobody listens to cost nothing."""
-    from hybridtrav.ontology import colorize
+    from hybridtrav.semantics.ontology import colorize
 
     grid, stamp = result.grid, result.stamp
     publish("cost_map", lambda: grid_to_occupancy_grid(factory, grid, cost_layer, map_frame, stamp))
-    if "elevation" in grid:
+    if ELEVATION in grid:
         publish(
-            "elevation_cloud", lambda: layer_cloud(factory, grid, "elevation", map_frame, stamp)
+            "elevation_cloud", lambda: layer_cloud(factory, grid, ELEVATION, map_frame, stamp)
         )
         publish("cost_cloud", lambda: layer_cloud(factory, grid, cost_layer, map_frame, stamp))
     if result.mask is not None:

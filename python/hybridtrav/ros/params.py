@@ -13,7 +13,8 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from hybridtrav.frame import check_rigid_transform
+from hybridtrav.layers import FUSED_COST
+from hybridtrav.pipeline.frame import check_rigid_transform
 
 
 class NodeParams(BaseModel):
@@ -52,7 +53,7 @@ class NodeParams(BaseModel):
     generation_period: float | None = Field(None, gt=0.0)
     config: str | None = None
     config_overrides: dict[str, Any] = Field(default_factory=dict)
-    cost_layer: str = "fused_cost"
+    cost_layer: str = FUSED_COST
     stats_period: float = Field(1.0, gt=0.0, description="s between ~stats messages (live mode)")
     queue_size: int = Field(10, ge=1, description="rospy subscriber queue length")
 

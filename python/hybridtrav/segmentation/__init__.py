@@ -24,6 +24,7 @@ _LAZY: dict[str, str] = {
     "Segmenter": "hybridtrav.segmentation.segmenter",
     "TorchScriptSegmenter": "hybridtrav.segmentation.segmenter",
     "OracleSegmenter": "hybridtrav.segmentation.segmenter",
+    "NoSegmenter": "hybridtrav.segmentation.segmenter",
     "evaluate_segmenter": "hybridtrav.segmentation.evaluate",
 }
 

@@ -13,7 +13,7 @@ from collections.abc import Iterable
 
 import numpy as np
 
-from hybridtrav.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
+from hybridtrav.semantics.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
 
 __all__ = ["ENCODER_C", "DECODER_C", "count_pixels", "erfnet_class_weights"]
 

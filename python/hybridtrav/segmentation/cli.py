@@ -1,4 +1,4 @@
-"""The ``hybridtrav train``, ``evaluate`` and ``export-model`` commands (registered in hybridtrav.cli)."""
+"""The ``hybridtrav train``, ``evaluate`` and ``export-model`` commands (registered in hybridtrav.cli.app)."""
 
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ A split is a list of (image path, label path) pairs. It comes from an official `
 ``00000/pylon_camera_node/X.jpg 00000/pylon_camera_node_label_id/X.png``) or, where no list exists
 (simulated sequences), from a scan of ``<root>/<seq>/pylon_camera_node/*.jpg`` matched by file stem
 with ``<root>/<seq>/pylon_camera_node_label_id/*.png``. Labels hold raw RELLIS ids and are mapped
-to the 19 training ids with :func:`hybridtrav.ontology.raw_to_train`.
+to the 19 training ids with :func:`hybridtrav.semantics.ontology.raw_to_train`.
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ import torch
 from PIL import Image
 from torch.utils.data import Dataset
 
-from hybridtrav.ontology import raw_to_train
 from hybridtrav.segmentation.transforms import augment_pair, image_to_tensor, resize_pair
+from hybridtrav.semantics.ontology import raw_to_train
 
 __all__ = [
     "ImageLabelPair",

@@ -20,10 +20,10 @@ from PIL import Image
 from rich.progress import Progress
 from rich.table import Table
 
-from hybridtrav.ontology import NUM_TRAIN_CLASSES, raw_to_train
 from hybridtrav.segmentation.dataset import ImageLabelPair
 from hybridtrav.segmentation.metrics import TRAIN_CLASS_NAMES, IoUResult, iou_from_confusion
 from hybridtrav.segmentation.segmenter import Segmenter
+from hybridtrav.semantics.ontology import NUM_TRAIN_CLASSES, raw_to_train
 
 __all__ = ["EvaluationReport", "evaluate_segmenter", "iou_table", "time_table", "reports_to_json"]
 

@@ -25,10 +25,10 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from hybridtrav.ontology import NUM_TRAIN_CLASSES, train_to_raw
 from hybridtrav.segmentation.checkpoint import _default_permissions, load_checkpoint
 from hybridtrav.segmentation.metrics import TRAIN_CLASS_NAMES
 from hybridtrav.segmentation.train_config import build_model
+from hybridtrav.semantics.ontology import NUM_TRAIN_CLASSES, train_to_raw
 
 __all__ = ["FORMAT", "SegmentationWrapper", "export_module", "export_model"]
 

@@ -19,7 +19,7 @@ import torch
 from torch import nn
 from torch.nn import functional as F
 
-from hybridtrav.ontology import IGNORE_TRAIN_ID
+from hybridtrav.semantics.ontology import IGNORE_TRAIN_ID
 
 __all__ = ["label_boundaries", "DualTaskLoss"]
 

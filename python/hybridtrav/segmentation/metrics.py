@@ -17,7 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 
-from hybridtrav.ontology import CLASSES, IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
+from hybridtrav.semantics.ontology import CLASSES, IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
 
 __all__ = ["confusion_matrix", "IoUResult", "iou_from_confusion", "TRAIN_CLASS_NAMES"]
 

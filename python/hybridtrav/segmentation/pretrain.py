@@ -19,12 +19,12 @@ from torch import nn
 from torch.nn import functional as F
 from torch.utils.data import DataLoader, DistributedSampler
 
-from hybridtrav.ontology import NUM_TRAIN_CLASSES
 from hybridtrav.segmentation.checkpoint import bare_state_dict, save_checkpoint
 from hybridtrav.segmentation.distributed import DistContext, all_reduce_sum
 from hybridtrav.segmentation.erfnet import ERFNetEncoder
 from hybridtrav.segmentation.imagefolder import ImageFolderDataset
 from hybridtrav.segmentation.train_config import TrainConfig
+from hybridtrav.semantics.ontology import NUM_TRAIN_CLASSES
 
 __all__ = ["EncoderClassifier", "pretrain_encoder"]
 

@@ -2,12 +2,14 @@
 
 ``segment(image, output_size=None)`` takes an (H, W, 3) uint8 RGB array and returns a C-contiguous
 (H, W) uint8 array of raw ids, or one of ``output_size = (width, height)`` (e.g. the 640x400 mask a
-projector with a correspondingly scaled camera matrix uses). Two implementations:
+projector with a correspondingly scaled camera matrix uses). ``labels`` is the frame's ground-truth
+mask where the source has one; only the oracle reads it. Implementations:
 
 - :class:`TorchScriptSegmenter`: any file written by ``hybridtrav export-model``, run on the CPU
   through the fast path (bfloat16 where supported, frozen graph) or on a CUDA device;
-- :class:`OracleSegmenter`: returns the ground-truth label images, to evaluate the rest of the
-  system apart from the network.
+- :class:`OracleSegmenter`: returns the ground-truth label images (the frame's, or files), to
+  evaluate the rest of the system apart from the network;
+- :class:`NoSegmenter`: never a mask (a geometry-only map).
 """
 
 from __future__ import annotations
@@ -21,14 +23,16 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from PIL import Image
 
-__all__ = ["Segmenter", "TorchScriptSegmenter", "OracleSegmenter", "check_image"]
+__all__ = ["Segmenter", "TorchScriptSegmenter", "OracleSegmenter", "NoSegmenter", "check_image"]
 
 
 @runtime_checkable
 class Segmenter(Protocol):
     """Anything that turns an RGB image into a raw-id mask."""
 
-    def segment(self, image: np.ndarray, output_size: tuple[int, int] | None = None) -> np.ndarray:
+    def segment(
+        self, image: np.ndarray, output_size: tuple[int, int] | None = None, *, labels: np.ndarray | None = None
+    ) -> np.ndarray | None:
         """(H, W, 3) uint8 RGB -> (H, W) uint8 raw ids, or (height, width) of ``output_size=(w, h)``."""
         ...
 
@@ -134,8 +138,10 @@ class TorchScriptSegmenter:
         for _ in range(max(0, warmup)):
             self.segment(blank)
 
-    def segment(self, image: np.ndarray, output_size: tuple[int, int] | None = None) -> np.ndarray:
-        """Run the network; see :class:`Segmenter`."""
+    def segment(
+        self, image: np.ndarray, output_size: tuple[int, int] | None = None, *, labels: np.ndarray | None = None
+    ) -> np.ndarray:
+        """Run the network (a network sees only the image: ``labels`` is not read); see :class:`Segmenter`."""
         check_image(image)
         _check_output_size(output_size)
         torch = self._torch
@@ -151,20 +157,24 @@ class TorchScriptSegmenter:
 class OracleSegmenter:
     """Returns ground-truth label images instead of a network's output.
 
-    ``labels`` are raw-id PNGs in the order in which frames will be segmented; ``segment(image)``
-    returns the next one (``key=<file stem>`` picks a label by name instead). The label must have
-    the image's size; ``output_size`` resizes it with nearest neighbour.
+    Without ``labels`` it returns the frame's own label mask (``segment(image, labels=mask)``, as the
+    pipeline calls it). With ``labels``, raw-id PNGs in the order in which frames will be segmented,
+    ``segment(image)`` returns the next one (``key=<file stem>`` picks a label by name instead). The
+    label must have the image's size; ``output_size`` resizes it with nearest neighbour.
     """
 
-    def __init__(self, labels: Sequence[str | Path]) -> None:
-        self.labels = [Path(p) for p in labels]
+    def __init__(self, labels: Sequence[str | Path] | None = None) -> None:
+        self.from_frames = labels is None
+        self.labels = [Path(p) for p in labels or ()]
+        self._by_stem = {p.stem: p for p in self.labels}
+        self._next = 0
+        if self.from_frames:
+            return
         if not self.labels:
             raise ValueError("OracleSegmenter needs at least one label path")
         for p in self.labels:
             if not p.is_file():
                 raise FileNotFoundError(f"label image not found: {p}")
-        self._by_stem = {p.stem: p for p in self.labels}
-        self._next = 0
 
     @classmethod
     def from_rellis_folder(cls, root: str | Path, split: str = "all") -> "OracleSegmenter":
@@ -178,9 +188,16 @@ class OracleSegmenter:
         self._next = 0
 
     def segment(
-        self, image: np.ndarray, output_size: tuple[int, int] | None = None, key: str | None = None
+        self,
+        image: np.ndarray,
+        output_size: tuple[int, int] | None = None,
+        key: str | None = None,
+        *,
+        labels: np.ndarray | None = None,
     ) -> np.ndarray:
-        """The label for this frame (next in order, or by ``key``); see :class:`Segmenter`."""
+        """The label for this frame (the frame's ``labels``, next in order, or by ``key``); see :class:`Segmenter`."""
+        if self.from_frames:
+            return _frame_labels(labels, output_size)
         check_image(image)
         _check_output_size(output_size)
         if key is not None:
@@ -202,3 +219,24 @@ class OracleSegmenter:
         if output_size is not None and tuple(output_size) != label.size:
             label = label.resize((int(output_size[0]), int(output_size[1])), Image.NEAREST)
         return np.ascontiguousarray(np.asarray(label, dtype=np.uint8))
+
+
+def _frame_labels(labels: np.ndarray | None, output_size: tuple[int, int] | None) -> np.ndarray:
+    if labels is None:
+        raise ValueError("the oracle segmenter needs label images, and this frame has none")
+    if output_size is None:
+        return np.ascontiguousarray(labels, dtype=np.uint8)
+    import cv2
+
+    resized = cv2.resize(labels, tuple(int(v) for v in output_size), interpolation=cv2.INTER_NEAREST)
+    return np.ascontiguousarray(resized, dtype=np.uint8)
+
+
+class NoSegmenter:
+    """The ``none`` segmenter: never a mask, so the map carries geometry only."""
+
+    def segment(
+        self, image: np.ndarray, output_size: tuple[int, int] | None = None, *, labels: np.ndarray | None = None
+    ) -> None:
+        """No mask (None), whatever the image."""
+        return None

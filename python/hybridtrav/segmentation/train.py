@@ -19,7 +19,7 @@ import numpy as np
 import torch
 from torch.utils.data import DataLoader, DistributedSampler
 
-from hybridtrav.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
+from hybridtrav.semantics.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
 from hybridtrav.segmentation.class_weights import (
     DECODER_C,
     ENCODER_C,

@@ -19,7 +19,7 @@ from torch import nn
 from torch.nn import functional as F
 from torch.utils.data import DataLoader
 
-from hybridtrav.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
+from hybridtrav.semantics.ontology import IGNORE_TRAIN_ID, NUM_TRAIN_CLASSES
 from hybridtrav.segmentation.checkpoint import (
     bare_state_dict,
     load_checkpoint,

@@ -13,7 +13,7 @@ import numpy as np
 import torch
 from PIL import Image
 
-from hybridtrav.ontology import IGNORE_TRAIN_ID
+from hybridtrav.semantics.ontology import IGNORE_TRAIN_ID
 
 __all__ = ["resize_pair", "augment_pair", "image_to_tensor", "downscale_label"]
 

@@ -3,13 +3,9 @@
 from __future__ import annotations
 
 from functools import lru_cache
-from pathlib import Path
 
-import yaml
-
-from hybridtrav import ontology
-
-COST_TABLE = Path(__file__).resolve().parents[1] / "config" / "semantic_costs.yaml"
+from hybridtrav.semantics import ontology
+from hybridtrav.semantics.costs import load_semantic_costs
 
 
 def raw(name: str) -> int:
@@ -19,8 +15,8 @@ def raw(name: str) -> int:
 
 @lru_cache(maxsize=1)
 def _costs_by_raw() -> dict[int, float]:
-    table = yaml.safe_load(COST_TABLE.read_text())
-    return {ontology.by_name(name).raw_id: float(cost) for name, cost in table["costs"].items()}
+    table = load_semantic_costs()
+    return {ontology.by_name(name).raw_id: float(cost) for name, cost in table.costs.items()}
 
 
 def cost_of(raw_id: int) -> float:

@@ -18,7 +18,7 @@ fusion:                   # t_f = alpha t_t + beta t_g (normalised), lethal wher
   beta: 0.5
   one_known: use_known    # where only one cost is known: use it (use_known) or leave unknown
 planner:
-  footprint_radius: 1.05  # m, circumscribed disc of the Warthog's 1.52 x 1.38 m: covers it at any heading
+  footprint_radius: null  # m; null = the robot's circumscribed disc rounded up to 5 cm (warthog: 1.05)
   cost_weight: 10.0       # step cost = distance * (1 + cost_weight * cost)
   unknown: cost           # unknown cells: lethal, or cost (unknown_cost)
   unknown_cost: 0.5

@@ -1,0 +1,67 @@
+"""Builds the pipeline's modules from its configuration (the one place that knows every module's config).
+
+Each section of the PipelineConfig is already the module's own validated model (config/settings.py),
+so building is construction only.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from hybridtrav.config.settings import PipelineConfig
+from hybridtrav.pipeline.frame import CameraCalibration
+
+DEMO_MODEL = "erfnet_demo.pt"
+
+
+def make_mapper(config: PipelineConfig):
+    """The ElevationMapper of the ``mapper`` section."""
+    from hybridtrav.mapping.elevation_mapper import ElevationMapper
+
+    return ElevationMapper(config.mapper)
+
+
+def make_geometry(config: PipelineConfig):
+    """GeometricTraversability for the configured robot."""
+    from hybridtrav.geometry.traversability import GeometricTraversability
+
+    return GeometricTraversability(config.robot_preset())
+
+
+def make_footprint_checker(config: PipelineConfig):
+    """The exact footprint check of the configured robot (used to validate planned paths)."""
+    from hybridtrav.geometry.footprint_check import FootprintChecker
+
+    return FootprintChecker(config.robot_preset())
+
+
+def demo_model_path() -> Path:
+    """The ERFNet model shipped in the package (trained on the synthetic world)."""
+    return Path(__file__).resolve().parents[1] / "models" / DEMO_MODEL
+
+
+def make_segmenter(config: PipelineConfig):
+    """The segmenter of the ``segmentation`` section: a TorchScript network, the labels (oracle) or none."""
+    from hybridtrav.segmentation.segmenter import NoSegmenter, OracleSegmenter
+
+    settings = config.segmentation
+    if settings.kind == "oracle":
+        return OracleSegmenter()
+    if settings.kind == "none":
+        return NoSegmenter()
+    from hybridtrav.segmentation.segmenter import TorchScriptSegmenter
+
+    path = Path(settings.model) if settings.model else demo_model_path()
+    return TorchScriptSegmenter(path, device=settings.device)
+
+
+def make_projector(config: PipelineConfig, camera: CameraCalibration):
+    """A SemanticProjector for ``camera`` scaled to the segmentation mask size."""
+    from hybridtrav import PinholeCamera
+    from hybridtrav.semantics.projector import SemanticProjector
+
+    width, height = config.segmentation.mask_size
+    pinhole = PinholeCamera(camera.K, camera.width, camera.height, camera.distortion)
+    if (camera.width, camera.height) != (width, height):
+        pinhole = pinhole.scaled(width, height)
+    return SemanticProjector(pinhole, cost_table=config.semantic_costs, config=config.projection)
