@@ -5,7 +5,7 @@ thousand points of that ground seen from the sensor, computed from poses *relati
 the same scans are fed to two mappers: one whose run starts at the origin and one whose run starts
 at (10 km, -10 km). The map follows the robot (``move_to`` every scan). Figures: resident memory
 (VmRSS) after 1k, 5k and 10k integrations, and whether the final maps' layers are bit-identical
-(and their largest difference). ``long_run`` is shared with tests/python/test_long_run.py.
+(and their largest difference). ``long_run`` is shared with tests/python/mapping/test_elevation_mapper_long_run.py.
 """
 
 from __future__ import annotations

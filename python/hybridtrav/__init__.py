@@ -12,45 +12,33 @@ from typing import Any
 
 __version__ = "0.1.0"
 
-# public name -> module that defines it
+# module -> the public names it defines
 _LAZY_EXPORTS: dict[str, str] = {
-    "GridMap": "hybridtrav._core",
-    "rectangle_footprint": "hybridtrav._core",
-    "PinholeCamera": "hybridtrav._core",
-    "SemanticProjector": "hybridtrav.semantics.projector",
-    "fuse_costs": "hybridtrav.semantics.fusion",
-    "ontology": "hybridtrav.semantics.ontology",
-    "Frame": "hybridtrav.pipeline.frame",
-    "CameraCalibration": "hybridtrav.pipeline.frame",
-    "ElevationMapper": "hybridtrav.mapping.elevation_mapper",
-    "GeometricTraversability": "hybridtrav.geometry.traversability",
-    "GeometricTraversabilityConfig": "hybridtrav.geometry.traversability",
-    "RobotPreset": "hybridtrav.geometry.robots",
-    "load_robot_preset": "hybridtrav.geometry.robots",
-    "BelloneTraversability": "hybridtrav.geometry.bellone",
-    "cost_from_traversability": "hybridtrav.geometry.bellone",
-    "unevenness_point_descriptor": "hybridtrav.geometry.bellone",
-    "FootprintChecker": "hybridtrav.geometry.footprint_check",
-    "ERFNet": "hybridtrav.segmentation",
-    "Segmenter": "hybridtrav.segmentation",
-    "TorchScriptSegmenter": "hybridtrav.segmentation",
-    "OracleSegmenter": "hybridtrav.segmentation",
-    "Pipeline": "hybridtrav.pipeline.pipeline",
-    "PipelineConfig": "hybridtrav.config.settings",
-    "load_pipeline_config": "hybridtrav.config.settings",
-    "replay": "hybridtrav.pipeline.runner",
+    "hybridtrav._core": "GridMap rectangle_footprint PinholeCamera",
+    "hybridtrav.semantics.projector": "SemanticProjector",
+    "hybridtrav.semantics.fusion": "fuse_costs",
+    "hybridtrav.semantics.ontology": "ontology",
+    "hybridtrav.pipeline.frame": "Frame CameraCalibration",
+    "hybridtrav.mapping.elevation_mapper": "ElevationMapper",
+    "hybridtrav.geometry.traversability": "GeometricTraversability GeometricTraversabilityConfig",
+    "hybridtrav.geometry.robots": "RobotPreset load_robot_preset",
+    "hybridtrav.geometry.bellone": "BelloneTraversability cost_from_traversability unevenness_point_descriptor",
+    "hybridtrav.geometry.footprint_check": "FootprintChecker",
+    "hybridtrav.segmentation": "ERFNet Segmenter TorchScriptSegmenter OracleSegmenter",
+    "hybridtrav.pipeline.pipeline": "Pipeline",
+    "hybridtrav.config.settings": "PipelineConfig load_pipeline_config",
+    "hybridtrav.pipeline.runner": "replay",
 }
 
-__all__ = ["__version__", *_LAZY_EXPORTS]
-
-
 def lazy_exports(package: str, exports: dict[str, str]):
-    """``(__getattr__, __dir__)`` for a package whose public names load on first use.
+    """``(__getattr__, __dir__, __all__)`` for a package whose public names load on first use.
 
-    ``exports`` maps each public name to the module defining it. Used here and by the stage packages
+    ``exports`` maps each module to the (space-separated) public names it defines; a name that is the
+    module's own last component stands for the module. Used here and by the stage packages
     (``hybridtrav.pipeline`` ...), so that importing one module of a stage never loads the others.
     """
     namespace = importlib.import_module(package).__dict__
+    exports = {name: module for module, names in exports.items() for name in names.split()}
 
     def getattr_(name: str) -> Any:
         module_name = exports.get(name)
@@ -64,7 +52,8 @@ def lazy_exports(package: str, exports: dict[str, str]):
     def dir_() -> list[str]:
         return sorted(set(namespace.get("__all__", ())) | set(exports))
 
-    return getattr_, dir_
+    return getattr_, dir_, sorted(exports)
 
 
-__getattr__, __dir__ = lazy_exports(__name__, _LAZY_EXPORTS)
+__getattr__, __dir__, _public = lazy_exports(__name__, _LAZY_EXPORTS)
+__all__ = ["__version__", *_public]

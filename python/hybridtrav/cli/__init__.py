@@ -2,5 +2,4 @@
 
 from hybridtrav import lazy_exports
 
-__all__ = ["app"]
-__getattr__, __dir__ = lazy_exports(__name__, {"app": "hybridtrav.cli.app"})
+__getattr__, __dir__, __all__ = lazy_exports(__name__, {"hybridtrav.cli.app": "app"})

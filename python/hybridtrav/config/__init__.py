@@ -7,12 +7,7 @@ The presets (``pipeline/``, ``robots/``, ``sensors/``, ``projection/``, ``mapper
 from hybridtrav import lazy_exports
 
 _EXPORTS = {
-    "PipelineConfig": "hybridtrav.config.settings",
-    "load_pipeline_config": "hybridtrav.config.settings",
-    "SettingsError": "hybridtrav.config.loading",
-    "shipped_config": "hybridtrav.config.loading",
-    "preset_path": "hybridtrav.config.loading",
-    "load_yaml": "hybridtrav.config.loading",
+    "hybridtrav.config.settings": "PipelineConfig load_pipeline_config",
+    "hybridtrav.config.loading": "SettingsError shipped_config preset_path load_yaml",
 }
-__all__ = list(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -16,6 +16,7 @@ import os
 from pathlib import Path
 from typing import Any, Literal, Optional
 
+import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from hybridtrav.config.environment import ENV_PREFIX, check_variables, environment_overrides
@@ -127,10 +128,12 @@ class PipelineConfig(_Section):
         return _robot(self.robot).model_copy(update={"geometric": self.geometry})
 
 
-def _robot(name: str) -> RobotPreset:
+def _robot(name: Any) -> RobotPreset:
+    if not isinstance(name, str):
+        raise ValueError(f"robot must be the name or path of a robot preset, got {name!r}")
     try:
         return load_robot_preset(name)
-    except FileNotFoundError as error:
+    except (OSError, yaml.YAMLError) as error:
         raise ValueError(f"robot: {error}") from None
 
 

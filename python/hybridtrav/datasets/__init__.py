@@ -1,1 +1,1 @@
-"""Data sources: readers for recorded datasets (RELLIS-3D) and, later, bags and the simulator."""
+"""Frame sources: RELLIS-3D sequences (and the simulator's, in the same layout) and ROS bags, opened by ``sources.open_source``."""

@@ -2,7 +2,5 @@
 
 from hybridtrav import lazy_exports
 
-_EXPORTS = {name: "hybridtrav.evaluation.scoring"
-            for name in ("GroundTruth", "LethalScore", "score_lethal", "path_crosses_lethal", "cell_centres")}
-__all__ = list(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+_EXPORTS = {"hybridtrav.evaluation.scoring": "GroundTruth LethalScore score_lethal path_crosses_lethal cell_centres"}
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -3,16 +3,9 @@
 from hybridtrav import lazy_exports
 
 _EXPORTS = {
-    "GeometricTraversability": "hybridtrav.geometry.traversability",
-    "GeometricTraversabilityConfig": "hybridtrav.geometry.traversability",
-    "BelloneTraversability": "hybridtrav.geometry.bellone",
-    "cost_from_traversability": "hybridtrav.geometry.bellone",
-    "unevenness_point_descriptor": "hybridtrav.geometry.bellone",
-    "FootprintChecker": "hybridtrav.geometry.footprint_check",
-    "RobotPreset": "hybridtrav.geometry.robots",
-    "FootprintConfig": "hybridtrav.geometry.robots",
-    "load_robot_preset": "hybridtrav.geometry.robots",
-    "robot_preset_names": "hybridtrav.geometry.robots",
+    "hybridtrav.geometry.traversability": "GeometricTraversability GeometricTraversabilityConfig",
+    "hybridtrav.geometry.bellone": "BelloneTraversability cost_from_traversability unevenness_point_descriptor",
+    "hybridtrav.geometry.footprint_check": "FootprintChecker",
+    "hybridtrav.geometry.robots": "RobotPreset FootprintConfig load_robot_preset robot_preset_names",
 }
-__all__ = list(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -1,4 +1,4 @@
-"""Sinks and message conversions: nav2 map files, .npz archives, ROS bags, ROS message <-> numpy.
+"""File formats and message conversions: nav2 map files, .npz archives, ROS bags, ROS message <-> numpy.
 
 Modules (imported on demand, so that `import hybridtrav.io` stays cheap and rosbags stays optional):
 `atomic` (atomic file/folder outputs), `ros_messages` (every ROS message conversion, client-library

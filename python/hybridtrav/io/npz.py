@@ -95,7 +95,7 @@ def load_grid_npz(path: str | os.PathLike[str]) -> LoadedGrid:
             data = {key: archive[key] for key in _KEYS}
         except Exception as error:  # a damaged member (zlib / zipfile errors)
             raise ValueError(f"cannot read grid archive {path}: {error}") from error
-    # numpy hands back raw bytes for a member that is not a .npy file (found by fuzz_npz)
+    # numpy hands back raw bytes for a member that is not a .npy file
     not_arrays = [key for key, value in data.items() if not isinstance(value, np.ndarray)]
     if not_arrays:
         raise ValueError(f"{path} is not a hybridtrav grid archive: members {not_arrays} are not arrays")

@@ -75,7 +75,7 @@ def pointcloud2_to_points(message: Any) -> PointCloud:
     if missing:
         raise ValueError(f"PointCloud2 has no field(s) {missing}; its fields are {list(names)}")
     used = [n for n in names if n in ("x", "y", "z", "intensity", *_TIME_FIELDS)]
-    arrays = [n for n in used if points.dtype[n].shape != ()]  # found by fuzz/fuzz_ros_messages.py
+    arrays = [n for n in used if points.dtype[n].shape != ()]  # a field with count > 1 is no single value per point
     if arrays:
         raise ValueError(f"PointCloud2 field(s) {arrays} have count > 1; hybridtrav reads them as scalars")
     xyz = np.stack([points[axis].astype(np.float32) for axis in "xyz"], axis=1)

@@ -2,7 +2,7 @@
 
 from hybridtrav import lazy_exports
 
-_EXPORTS = {name: "hybridtrav.mapping.elevation_mapper"
-            for name in ("ElevationMapper", "ElevationMapperConfig", "load_sensor_preset", "SENSOR_PRESETS")}
-__all__ = list(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+_EXPORTS = {
+    "hybridtrav.mapping.elevation_mapper": "ElevationMapper ElevationMapperConfig load_sensor_preset SENSOR_PRESETS",
+}
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -137,7 +137,7 @@ class ElevationMapperConfig(_Section):
         with open(path, encoding="utf-8") as stream:
             try:
                 data = yaml.safe_load(stream)
-            except yaml.YAMLError as error:  # found by fuzz/fuzz_config.py
+            except yaml.YAMLError as error:  # malformed YAML is a ValueError like any bad value
                 raise ValueError(f"{path}: not valid YAML ({error})") from None
         if data is None:
             data = {}

@@ -3,15 +3,10 @@
 from hybridtrav import lazy_exports
 
 _EXPORTS = {
-    "Pipeline": "hybridtrav.pipeline.pipeline",
-    "PipelineResult": "hybridtrav.pipeline.pipeline",
-    "Frame": "hybridtrav.pipeline.frame",
-    "CameraCalibration": "hybridtrav.pipeline.frame",
-    "LivePipeline": "hybridtrav.pipeline.live",
-    "replay": "hybridtrav.pipeline.runner",
-    "run_frames": "hybridtrav.pipeline.runner",
-    "RunSummary": "hybridtrav.pipeline.runner",
-    "RunOutputs": "hybridtrav.pipeline.outputs",
+    "hybridtrav.pipeline.pipeline": "Pipeline PipelineResult",
+    "hybridtrav.pipeline.frame": "Frame CameraCalibration",
+    "hybridtrav.pipeline.live": "LivePipeline",
+    "hybridtrav.pipeline.runner": "replay run_frames RunSummary",
+    "hybridtrav.pipeline.outputs": "RunOutputs",
 }
-__all__ = list(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

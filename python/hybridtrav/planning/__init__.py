@@ -3,13 +3,7 @@
 from hybridtrav import lazy_exports
 
 _EXPORTS = {
-    "PlannerConfig": "hybridtrav.planning.planner",
-    "PlannedPath": "hybridtrav.planning.planner",
-    "plan_path": "hybridtrav.planning.planner",
-    "footprint_costs": "hybridtrav.planning.planner",
-    "goal_ahead": "hybridtrav.planning.goal",
-    "plan_on_grid": "hybridtrav.planning.goal",
-    "footprint_predicate": "hybridtrav.planning.goal",
+    "hybridtrav.planning.planner": "PlannerConfig PlannedPath plan_path footprint_costs",
+    "hybridtrav.planning.goal": "goal_ahead plan_on_grid footprint_predicate",
 }
-__all__ = list(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -3,12 +3,8 @@
 from hybridtrav import lazy_exports
 
 _EXPORTS = {
-    "SemanticProjector": "hybridtrav.semantics.projector",
-    "SemanticProjectorConfig": "hybridtrav.semantics.projector",
-    "SemanticCostTable": "hybridtrav.semantics.costs",
-    "load_semantic_costs": "hybridtrav.semantics.costs",
-    "default_cost_table": "hybridtrav.semantics.costs",
-    "fuse_costs": "hybridtrav.semantics.fusion",
+    "hybridtrav.semantics.projector": "SemanticProjector SemanticProjectorConfig",
+    "hybridtrav.semantics.costs": "SemanticCostTable load_semantic_costs default_cost_table",
+    "hybridtrav.semantics.fusion": "fuse_costs",
 }
-__all__ = list(_EXPORTS)
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

@@ -1,4 +1,5 @@
-"""Fusion of the semantic and geometric cost maps (eq. 5 of the seed paper): t_f = a * t_t + b * t_g.
+"""Fusion of the semantic and geometric cost maps: t_f = a * t_t + b * t_g, eq. 5 of the seed paper,
+"Hybrid Terrain Traversability Analysis in Off-road Environments".
 
 Weights are normalised (a = alpha / (alpha + beta), b = beta / (alpha + beta)) so that the fused cost
 stays in [0, 1] like its inputs; weights that already sum to 1 are used as given. A cell is lethal (1)

@@ -1,5 +1,5 @@
 # Small wheeled research robot (Clearpath Jackal-like): about 0.51 m x 0.43 m, small wheels and
-# about 6.5 cm of ground clearance (as we recall the spec sheet; not re-verified here). Our
+# about 6.5 cm of ground clearance (approximate). Our
 # planning limits: 20 deg slopes, 6 cm steps (below the clearance), 3 cm roughness.
 name: small_wheeled
 description: Small wheeled UGV (Jackal-like), 0.51 x 0.43 m

@@ -1,10 +1,10 @@
 # Warthog-like off-road UGV: the seed paper's platform (Clearpath Warthog, skid-steer, 6 wheels).
-# Footprint 1.52 m x 1.38 m (from the issue). The critical values below are our engineering
-# choices for planning, not manufacturer ratings (none were re-verified here):
+# Footprint 1.52 m x 1.38 m. The critical values below are engineering choices for planning,
+# not manufacturer ratings:
 #   critical_slope 30 deg: a conservative limit for a skid-steer vehicle on loose, wet off-road
 #     ground (traction and side-slip degrade well before the rollover angle of a wide, low body);
 #   critical_step 0.20 m: roughly a third of its large (~0.6 m) wheels and below its ground
-#     clearance (~0.25 m, as we recall the spec sheet), so a step this high can be climbed slowly;
+#     clearance (~0.25 m), so a step this high can be climbed slowly;
 #   critical_roughness 0.10 m: std of the ground about the local plane that shakes the body and
 #     the sensors hard at speed; twice the legged-robot value of traversability_estimation.
 # Radii scale with the robot: the plane is fitted over about a third of its width, UPD looks at
