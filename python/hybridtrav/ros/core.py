@@ -1,19 +1,17 @@
 """The ROS node's logic without the ROS client library: messages in, Frames to the pipeline, maps out.
 
-`NodeCore` receives messages (any objects with the ROS fields: rospy, rclpy or rosbags messages),
-converts them with `io.ros_messages`, attaches the LIDAR pose and the camera extrinsic, and hands
-Frames to the one `Pipeline`:
+`NodeCore` receives messages (any objects with the ROS fields: rospy, rclpy or rosbags), converts them
+with `io.ros_messages`, attaches the LIDAR pose and the camera extrinsic, and hands Frames to `Pipeline`:
 
-- mode `live`: the seed's asynchronous design, `LivePipeline` (mapping and segmentation on
-  arrival, generation on a timer; a burst of clouds faster than the mapper drops the oldest);
-- mode `replay`: each cloud is mapped and a map generated at once, each image segmented at once,
-  in arrival order, so the output equals `Pipeline.process` on the same frames (the test uses it).
+- mode `live`: the seed's asynchronous design, `LivePipeline` (mapping and segmentation on arrival,
+  generation on a timer; a burst of clouds faster than the mapper drops the oldest);
+- mode `replay`: each cloud is mapped and a map generated at once, each image segmented at once, in
+  arrival order, so the output equals `Pipeline.process` on the same frames (the test uses it).
 
-Robustness: an input whose stamp is not newer than the last accepted one of its stream, or older
-than the newest cloud by more than `max_lag`, is dropped as stale; a missing transform is waited
-for (`transform_timeout`), then the input is skipped with a warning; an image without camera_info,
-or with one of another size, is skipped with a warning. Every drop is counted in `stats`.
-The rospy shell (node.py) owns subscriptions, TF and publishers; a ROS 2 node could reuse this.
+Robustness: an input whose stamp is not newer than the last accepted one of its stream, or older than
+the newest cloud by more than `max_lag`, is dropped as stale; a missing transform is waited for
+(`transform_timeout`), then the input is skipped, as is an image without (matching) camera_info, each
+with a warning and counted in `stats`. The rospy shell (node.py) owns subscriptions, TF, publishers.
 """
 
 from __future__ import annotations
@@ -33,24 +31,12 @@ from hybridtrav.pipeline.frame import Frame
 from hybridtrav.ros.outputs import Publish, publish_result
 from hybridtrav.ros.params import NodeParams
 from hybridtrav.ros.pose_history import PoseHistory
+from hybridtrav.ros.throttled_warnings import ThrottledWarnings
 
 log = logging.getLogger("hybridtrav.ros")
 
 # (target, source, stamp, timeout) -> T_target_source; raises TransformError when it cannot
 TransformLookup = Callable[[str, str, float, float], np.ndarray]
-
-
-class _Warnings:
-    """Warnings by kind: the first one, then at most one every `period` seconds, with the count."""
-
-    def __init__(self, period: float = 5.0) -> None:
-        self.period, self._last = period, {}
-
-    def warn(self, kind: str, count: int, message: str) -> None:
-        now = time.monotonic()
-        if now - self._last.get(kind, -np.inf) >= self.period:
-            self._last[kind] = now
-            log.warning("%s (%s: %d so far)", message, kind, count)
 
 
 class NodeCore:
@@ -68,7 +54,7 @@ class NodeCore:
         self._publish, self._lookup = publish, lookup_transform
         self.counts: dict[str, int] = {}
         self._counts_lock = threading.Lock()  # counters are bumped from every callback thread
-        self._warnings = _Warnings()
+        self._warnings = ThrottledWarnings(log)
         self._lock = threading.Lock()  # replay mode: one pipeline step at a time, in arrival order
         self._poses = PoseHistory(params.pose_history) if params.pose_source != "tf" else None
         self._pose_body_frame = params.body_frame

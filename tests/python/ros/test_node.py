@@ -9,7 +9,9 @@ What is checked:
 - live mode (generation on the timer), pose from Odometry with covariance: a cloud before any pose
   is waited for and then skipped, an out-of-order cloud is dropped, an image whose camera_info has
   another size is skipped, all counted in `~stats`; the map stamped with the last cloud equals the
-  offline result; SIGINT stops the node cleanly (exit code 0, no traceback).
+  offline result; SIGINT stops the node cleanly (exit code 0, no traceback);
+- the live mode and the real RELLIS-3D frame: test_node_live.py and test_node_rellis.py, with the
+  helpers of this file.
 Deterministic by construction: the test waits for the node's own reports (`~stats`, the map's
 stamp) before the next message, never for a fixed time. Stamps are multiples of 1/4 s so that
 they survive the secs/nsecs round trip exactly.
@@ -18,7 +20,6 @@ they survive the secs/nsecs round trip exactly.
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import threading
 import time
@@ -40,7 +41,7 @@ pytestmark = pytest.mark.filterwarnings("ignore:notifyAll:DeprecationWarning")
 from hybridtrav.io import ros_messages as rm
 from hybridtrav.io.ros_geometry import StampedTransform
 from hybridtrav.pipeline.frame import CameraCalibration, Frame
-from hybridtrav.ros.launcher import NodeProcess, RosMaster
+from hybridtrav.ros.launcher import NodeProcess
 from hybridtrav.ros.rospy_factory import RospyFactory
 from nav_msgs.msg import OccupancyGrid, Odometry
 from sensor_msgs.msg import CameraInfo, Image, PointCloud2
@@ -137,20 +138,6 @@ class Listener:
     def close(self) -> None:
         for subscriber in self.subscribers:
             subscriber.unregister()
-
-
-@pytest.fixture(scope="module")
-def master(tmp_path_factory):
-    with RosMaster(home=tmp_path_factory.mktemp("ros")) as ros_master:
-        saved = {
-            k: os.environ.get(k) for k in ("ROS_MASTER_URI", "ROS_IP", "ROS_HOME", "ROS_LOG_DIR")
-        }
-        os.environ.update({k: ros_master.env[k] for k in saved})
-        rospy.init_node("hybridtrav_test", anonymous=True, disable_signals=True)
-        yield ros_master
-        rospy.signal_shutdown("tests done")
-        for key, value in saved.items():
-            os.environ.pop(key, None) if value is None else os.environ.__setitem__(key, value)
 
 
 def publishers(names_types: dict) -> dict:
@@ -265,187 +252,3 @@ def test_replay_node_publishes_the_offline_pipeline_map_for_every_frame(master):
     finally:
         listener.close()
         assert node.interrupt() == 0, node.log()[-4000:]
-
-
-def test_live_node_with_odometry_drops_bad_inputs_counts_them_and_stops_on_sigint(master):
-    T_body_lidar = np.eye(4)
-    T_body_lidar[2, 3] = 1.0
-    node = NodeProcess(
-        master,
-        "hybridtrav_live",
-        {
-            "mode": "live",
-            "pose_source": "odometry",
-            "pose_topic": "/odom",
-            "lidar_frame": "lidar",
-            "T_body_lidar": T_body_lidar.reshape(-1).tolist(),
-            "transform_timeout": 1.0,
-            "stats_period": 0.1,
-            "generation_period": 0.05,
-            "config_overrides": PIPELINE_SETTINGS,
-        },
-        pythonpath=PYTHONPATH,
-        via_cli=True,
-    )  # started as `hybridtrav ros-node`
-    listener = Listener(node)
-    pubs = publishers(
-        {
-            "odom": ("/odom", Odometry),
-            "cloud": ("/points", PointCloud2),
-            "image": ("/camera/image_raw", Image),
-            "info": ("/camera/camera_info", CameraInfo),
-            "labels": ("/camera/labels", Image),
-        }
-    )
-    covariance = np.diag([0.01, 0.01, 0.0025, 0.0004, 0.0004, 0.0009])
-    try:
-        wait_connected(pubs, node)
-        (t0, _), (t1, pose1), (t2, pose2) = DRIVE[0], DRIVE[1], DRIVE[2]
-        pubs["cloud"].publish(
-            rm.points_to_pointcloud2(F, scene_points(pose1), "lidar", t0)
-        )  # no pose yet
-        wait_for(
-            lambda: listener.count("clouds_without_pose") == 1,
-            "the unposed cloud to be skipped",
-            node,
-        )
-        frames = []
-        for stamp, pose in ((t1, pose1), (t2, pose2)):
-            T_map_body = pose @ np.linalg.inv(T_body_lidar)
-            odometry = rm.odometry_message(
-                F, StampedTransform("map", "base_link", stamp, T_map_body), covariance
-            )
-            pubs["odom"].publish(odometry)
-            cloud = rm.points_to_pointcloud2(F, scene_points(pose), "lidar", stamp)
-            pubs["cloud"].publish(cloud)
-            received_pose, received_covariance = rm.pose_message_to_transform(odometry)
-            frames.append(
-                Frame(
-                    T_map_lidar=received_pose.matrix @ T_body_lidar,
-                    stamp=stamp,
-                    points=rm.pointcloud2_to_points(cloud).xyz,
-                    pose_covariance=rm.propagate_pose_covariance(
-                        received_covariance, received_pose.matrix, T_body_lidar
-                    ),
-                )
-            )
-            wait_for(
-                lambda: listener.count("clouds_received") == len(frames) + 1,
-                f"cloud at {stamp}",
-                node,
-            )
-        pubs["cloud"].publish(
-            rm.points_to_pointcloud2(F, scene_points(pose1), "lidar", (t1 + t2) / 2)
-        )  # out of order
-        wait_for(
-            lambda: listener.count("stale_clouds") == 1,
-            "the out-of-order cloud to be dropped",
-            node,
-        )
-        pubs["info"].publish(rm.camera_info_message(F, K, np.zeros(5), W, H, "camera", t2))
-        wait_for(lambda: listener.count("camera_infos_received") == 1, "the camera_info", node)
-        small = np.zeros((H // 2, W // 2), np.uint8)
-        pubs["labels"].publish(rm.numpy_to_image(F, small, "mono8", "camera", t2))
-        pubs["image"].publish(
-            rm.numpy_to_image(F, np.zeros((H // 2, W // 2, 3), np.uint8), "rgb8", "camera", t2)
-        )
-        wait_for(
-            lambda: listener.count("camera_info_mismatch") == 1,
-            "the mismatched image to be skipped",
-            node,
-        )
-        received = wait_for(
-            lambda: listener.map_at(t2), "a cost map stamped with the last cloud", node
-        )
-        pipeline = offline_pipeline()
-        results = [pipeline.process(frame) for frame in frames]
-        assert_same_map(received, results[-1])
-    finally:
-        listener.close()
-        code = node.interrupt()
-    log = node.log()
-    assert code == 0, f"the node did not stop cleanly on SIGINT (exit code {code}):\n{log[-4000:]}"
-    assert "node stopped" in log and "Traceback" not in log, log[-4000:]
-
-
-def test_real_rellis_frame_through_the_node_equals_the_offline_pipeline(master, rellis_sample_dir):
-    """The RELLIS-3D sample frame as a driver would publish it: the Ouster scan with NaN for
-    no-returns, the camera's JPEG as a CompressedImage, its label image, the real intrinsics, and
-    the camera extrinsic given as a parameter; replay mode, compared with Pipeline.process."""
-    import cv2
-    from hybridtrav.datasets.rellis3d import load_calibration, read_label_image, read_ouster_bin
-
-    calibration = load_calibration(rellis_sample_dir)
-    jpeg = next(rellis_sample_dir.glob("frame*.jpg"))
-    labels = read_label_image(jpeg.with_suffix(".png"))
-    scan = read_ouster_bin(rellis_sample_dir / "000104.bin")[:, :3].copy()
-    scan[~scan.any(axis=1)] = np.nan  # no-return points, as the Ouster driver publishes them
-    settings = {"segmentation": {"kind": "oracle"}}  # the default 640 x 400 mask: scaled camera
-    node = NodeProcess(
-        master,
-        "hybridtrav_rellis",
-        {
-            "mode": "replay",
-            "lidar_frame": "os1_lidar",
-            "transform_timeout": 5.0,
-            "image_topic": "/camera/image_raw/compressed",
-            "image_compressed": True,
-            "T_camera_lidar": calibration.T_camera_lidar.reshape(-1).tolist(),
-            "config_overrides": settings,
-        },
-        pythonpath=PYTHONPATH,
-    )
-    listener = Listener(node)
-    from sensor_msgs.msg import CompressedImage
-
-    pubs = publishers(
-        {
-            "tf": ("/tf", TFMessage),
-            "cloud": ("/points", PointCloud2),
-            "image": ("/camera/image_raw/compressed", CompressedImage),
-            "info": ("/camera/camera_info", CameraInfo),
-            "labels": ("/camera/labels", Image),
-        }
-    )
-    stamp, pose = 1581624663.25, lidar_pose(0.0, 0.0)
-    try:
-        wait_connected(pubs, node)
-        width, height = calibration.width, calibration.height
-        pubs["tf"].publish(
-            rm.transforms_to_tf_message(F, [StampedTransform("map", "os1_lidar", stamp, pose)])
-        )
-        header = rm.make_header(F, "pylon_camera", stamp)
-        compressed = F.make(
-            "sensor_msgs/msg/CompressedImage", header=header, format="jpeg", data=jpeg.read_bytes()
-        )
-        pubs["info"].publish(
-            rm.camera_info_message(
-                F, calibration.K, np.zeros(5), width, height, "pylon_camera", stamp
-            )
-        )
-        wait_for(lambda: listener.count("camera_infos_received") == 1, "the camera_info", node)
-        pubs["labels"].publish(rm.numpy_to_image(F, labels, "mono8", "pylon_camera", stamp))
-        pubs["image"].publish(compressed)
-        wait_for(lambda: listener.count("images_segmented") == 1, "the RELLIS image", node)
-        cloud = rm.points_to_pointcloud2(F, scan, "os1_lidar", stamp)
-        stamp = rm.header_stamp(cloud)  # a Unix-time stamp as it reads back from secs/nsecs
-        pubs["cloud"].publish(cloud)
-        received = wait_for(lambda: listener.map_at(stamp), "the RELLIS cost map", node)
-    finally:
-        listener.close()
-        assert node.interrupt() == 0, node.log()[-4000:]
-    from hybridtrav.pipeline.pipeline import Pipeline
-    from hybridtrav.config.settings import load_pipeline_config
-
-    rgb = cv2.cvtColor(cv2.imread(str(jpeg)), cv2.COLOR_BGR2RGB)
-    camera = CameraCalibration(
-        calibration.K, np.zeros(5), width, height, calibration.T_camera_lidar
-    )
-    points = rm.pointcloud2_to_points(cloud).xyz
-    assert len(points) == np.count_nonzero(np.isfinite(scan).all(axis=1))
-    frame = Frame(
-        T_map_lidar=pose, stamp=stamp, points=points, image=rgb, labels=labels, camera=camera
-    )
-    result = Pipeline(load_pipeline_config(None, settings, use_environment=False)).process(frame)
-    assert_same_map(received, result)
-    assert np.count_nonzero(np.isfinite(result.grid["semantic_cost"])) > 1000
