@@ -14,12 +14,8 @@ from hybridtrav.io.sensor_bag import SensorBagLayout, write_sensor_bag  # noqa: 
 from hybridtrav.pipeline.frame import CameraCalibration, Frame  # noqa: E402
 
 K = np.array([[50.0, 0.0, 8.0], [0.0, 50.0, 6.0], [0.0, 0.0, 1.0]])
-T_CAMERA_LIDAR = np.array(
-    [[0.0, -1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.1], [1.0, 0.0, 0.0, -0.2], [0.0, 0.0, 0.0, 1.0]]
-)
-T_BODY_LIDAR = np.array(
-    [[1.0, 0.0, 0.0, 0.3], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.8], [0.0, 0.0, 0.0, 1.0]]
-)
+T_CAMERA_LIDAR = np.array([[0.0, -1.0, 0.0, 0.0], [0.0, 0.0, -1.0, 0.1], [1.0, 0.0, 0.0, -0.2], [0, 0, 0, 1.0]])
+T_BODY_LIDAR = np.array([[1.0, 0.0, 0.0, 0.3], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.8], [0.0, 0.0, 0.0, 1.0]])
 
 
 def pose(i: int) -> np.ndarray:
