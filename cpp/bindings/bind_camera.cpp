@@ -66,7 +66,7 @@ Distortion distortion_from(const py::object& object) {
 
 template <typename T>
 py::tuple project_points(const PinholeCamera& camera, const py::array& points) {
-    auto input = require_array<T>(points, "points_camera", {-1, 3}, true);
+    auto input = require_array<T>(points, "points_camera", {-1, 3});
     const auto n = input.shape(0);
     py::array_t<float> uv({n, py::ssize_t{2}});
     py::array_t<bool> valid(n);
@@ -115,8 +115,9 @@ void bind_camera(py::module_& m) {
             const py::array points = py::isinstance<py::array>(object)
                                          ? py::reinterpret_borrow<py::array>(object)
                                          : py::array(as_double_array(object, "points_camera", {-1, 3}));
-            if (points.dtype().is(py::dtype::of<float>())) return project_points<float>(c, points);
-            if (points.dtype().is(py::dtype::of<double>())) return project_points<double>(c, points);
+            // By equivalence, not identity (pickled arrays); other byte orders are converted.
+            if (same_values_as<float>(points.dtype())) return project_points<float>(c, points);
+            if (same_values_as<double>(points.dtype())) return project_points<double>(c, points);
             throw py::type_error("points_camera must have dtype float32 or float64, got " + std::string(py::str(points.dtype())));
         }, py::arg("points_camera"),
            "Project (N, 3) camera-frame points: returns (uv (N, 2) float32, valid (N,) bool). valid: in front of the\n"

@@ -15,7 +15,7 @@ namespace hybridtrav::bindings {
 namespace {
 
 Eigen::Matrix4d to_pose(const py::handle& object) {
-    auto array = require_array<double>(object, "T_map_sensor", {4, 4}, true);
+    auto array = require_array<double>(object, "T_map_sensor", {4, 4});
     Eigen::Matrix4d T;
     for (int r = 0; r < 4; ++r) {
         for (int c = 0; c < 4; ++c) T(r, c) = array.at(r, c);
@@ -24,7 +24,7 @@ Eigen::Matrix4d to_pose(const py::handle& object) {
 }
 
 Matrix6d to_covariance(const py::handle& object) {
-    auto array = require_array<double>(object, "pose_covariance", {6, 6}, true);
+    auto array = require_array<double>(object, "pose_covariance", {6, 6});
     Matrix6d C;
     for (int r = 0; r < 6; ++r) {
         for (int c = 0; c < 6; ++c) C(r, c) = array.at(r, c);

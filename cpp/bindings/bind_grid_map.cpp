@@ -99,7 +99,7 @@ void bind_grid_map(py::module_& m) {
                 g.fill(name, value.cast<float>());
                 return;
             }
-            auto array = require_array<float>(value, ("layer '" + name + "'").c_str(), {g.rows(), g.cols()}, true);
+            auto array = require_array<float>(value, ("layer '" + name + "'").c_str(), {g.rows(), g.cols()});
             LayerMatrix& layer = g.layer(name);
             std::copy(array.data(), array.data() + layer.size(), layer.data());
         })

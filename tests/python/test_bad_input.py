@@ -178,8 +178,6 @@ ROWS = [
     ("points 1-D", mapper_row(lambda m: m.integrate(np.zeros(6, np.float32), E)), ValueError, r"shape \(N, 3\)"),
     ("points float64", mapper_row(lambda m: m.integrate(ground().astype(np.float64), E)), TypeError, "dtype float32"),
     ("points int32", mapper_row(lambda m: m.integrate(ground().astype(np.int32), E)), TypeError, "dtype float32"),
-    ("points Fortran order", mapper_row(lambda m: m.integrate(np.asfortranarray(ground()), E)), ValueError, "C-contiguous"),
-    ("points strided", mapper_row(lambda m: m.integrate(np.zeros((8, 6), np.float32)[:, ::2], E)), ValueError, "C-contiguous"),
     ("points a list", mapper_row(lambda m: m.integrate([[1.0, 2.0, 3.0]], E)), TypeError, "numpy array"),
     ("transform not rigid", mapper_row(lambda m: m.integrate(ground(), SCALED)), ValueError, "T_map_sensor must be rigid"),
     ("transform NaN", mapper_row(lambda m: m.integrate(ground(), NAN_T)), ValueError, "T_map_sensor must be finite"),

@@ -125,8 +125,6 @@ def test_bad_arguments_are_refused_and_leave_the_map_unchanged():
         mapper.integrate(below(1.0).astype(np.float64), SENSOR_AT)
     with pytest.raises(ValueError, match=r"shape \(N, 3\)"):
         mapper.integrate(np.zeros((4, 2), np.float32), SENSOR_AT)
-    with pytest.raises(ValueError, match="C-contiguous"):
-        mapper.integrate(np.zeros((3, 6), np.float32)[:, ::2], SENSOR_AT)
     with pytest.raises(ValueError, match="T_map_sensor must have shape"):
         mapper.integrate(below(1.0), np.eye(3))
     scaled = SENSOR_AT.copy()

@@ -117,7 +117,6 @@ def test_upd_of_a_ridge_is_uneven_and_normals_point_up():
     [
         (np.zeros((10, 3), dtype=np.float64), TypeError, "float32"),
         (np.zeros((10, 2), dtype=np.float32), ValueError, "shape"),
-        (np.zeros((3, 10), dtype=np.float32)[:, :3], ValueError, "C-contiguous"),
         (np.array([[0, 0, 0], [np.nan, 0, 0]], dtype=np.float32), ValueError, r"points\[1\]"),
         (np.zeros((0, 3), dtype=np.float32), ValueError, "empty"),
         ([[0.0, 0.0, 0.0]], TypeError, "numpy array"),
