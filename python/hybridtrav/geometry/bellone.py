@@ -49,12 +49,12 @@ def _upd_core(settings: UpdSettings) -> Any:
 
 
 def unevenness_point_descriptor(points: np.ndarray, settings: UpdSettings | None = None) -> Any:
-    """UPD of a raw cloud: an (N, 3) float32 C-contiguous array of finite points (metres).
+    """UPD of a raw cloud: an (N, 3) float32 array of finite points (metres).
 
     Returns a ``hybridtrav._core.UpdResult`` with ``points`` (after the optional voxel-grid
     downsampling), ``normals``, ``zeta`` = |sum of normals| / k (1 = even), ``theta`` (radians,
     the mean surface inclination) and ``neighbours`` k. Raises TypeError for a wrong dtype and
-    ValueError for a wrong shape, a strided array or a NaN point (naming its index).
+    ValueError for a wrong shape or a NaN point (naming its index).
     """
     from hybridtrav import _core
 

@@ -216,8 +216,8 @@ class ElevationMapper:
         pose_covariance: np.ndarray | None = None,
         stamp: float = 0.0,
     ) -> dict[str, int]:
-        """Fuse one scan: ``points`` (N, 3) float32 C-contiguous in the sensor frame, ``T_map_sensor``
-        a 4x4 rigid transform, ``pose_covariance`` an optional 6x6 (x, y, z, roll, pitch, yaw)
+        """Fuse one scan: ``points`` (N, 3) float32 in the sensor frame (any memory layout, see
+        docs/bindings.md), ``T_map_sensor`` a 4x4 rigid transform, ``pose_covariance`` an optional 6x6 (x, y, z, roll, pitch, yaw)
         covariance of the sensor pose (its drift since the previous one runs the motion update first;
         roll/pitch add to each point's height variance), ``stamp`` in seconds. Returns what happened
         to the points and cells. A bad argument raises TypeError/ValueError and changes nothing."""
