@@ -9,5 +9,6 @@ void bind_camera(pybind11::module_& m);
 void bind_semantic_projector(pybind11::module_& m);
 void bind_elevation_mapper(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
+void bind_planner(pybind11::module_& m);
 
 }  // namespace hybridtrav::bindings

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_core, m) {
     hybridtrav::bindings::bind_semantic_projector(m);
     hybridtrav::bindings::bind_elevation_mapper(m);
     hybridtrav::bindings::bind_geometry(m);
+    hybridtrav::bindings::bind_planner(m);
 }
