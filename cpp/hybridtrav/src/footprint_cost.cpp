@@ -105,23 +105,22 @@ SweepCost cost_of_sweep(const PlanningCostGrid& grid, int row, int col, const Fo
     const std::ptrdiff_t stride = grid.stride();
     const float lethal = static_cast<float>(settings.lethal_cost);
     SweepCost result;
-    bool unknown = false;
+    // One branch-free pass over the union (row-major: neighbouring offsets read neighbouring
+    // memory): a NaN turns the sum NaN, and std::max skips NaN, so `highest` is the largest known cost.
     double sum = 0;
-    // Row-major union order: neighbouring offsets read neighbouring memory.
-    for (std::size_t i = 0; i < sweep.union_cells.size(); ++i) {
-        const CellOffset c = sweep.union_cells[i];
-        const float v = base[c.drow * stride + c.dcol];
-        if (v >= lethal) {
-            result.blocked = v == PlanningCostGrid::kOffMap ? BlockReason::off_map : BlockReason::lethal_cell;
-            return result;
-        }
-        if (std::isnan(v)) {
-            unknown = true;
-        } else {
-            sum += static_cast<double>(sweep.union_weights[i]) * v;
-        }
+    float highest = 0;
+    const CellOffset* cells = sweep.union_cells.data();
+    const float* weights = sweep.union_weights.data();
+    for (std::size_t i = 0, n = sweep.union_cells.size(); i < n; ++i) {
+        const float v = base[cells[i].drow * stride + cells[i].dcol];
+        sum += static_cast<double>(weights[i]) * v;
+        highest = std::max(highest, v);
     }
-    if (!unknown) {
+    if (highest >= lethal) {
+        result.blocked = highest == PlanningCostGrid::kOffMap ? BlockReason::off_map : BlockReason::lethal_cell;
+        return result;
+    }
+    if (!std::isnan(sum)) {
         result.mean_cost_sum = sum;
         return result;
     }

@@ -93,7 +93,9 @@ SearchOutcome search_lattice(const SearchProblem& problem) {
             const int end_row = row + p.end_drow, end_col = col + p.end_dcol;
             if (!grid.inside(end_row, end_col)) continue;
             const std::uint32_t end_key = key_of(end_row, end_col, p.end_heading);
-            if (SearchNode* seen = table.find(end_key); seen && seen->closed) continue;
+            // Terrain cost is >= 0, so g + base_cost bounds the candidate from below: skip the
+            // footprint pass when that already loses.
+            if (SearchNode* seen = table.find(end_key); seen && (seen->closed || seen->g <= g + p.base_cost)) continue;
             const SweepCost cost = cost_of_sweep(grid, row, col, sweeps[i], s);
             if (cost.blocked != BlockReason::none) continue;
             const double segment = p.base_cost / static_cast<double>(p.samples.size());

@@ -18,7 +18,9 @@ def _map(length_x=12.0, length_y=6.0, center=(5.0, 0.0), fill=0.0) -> _core.Grid
 
 
 def _settings(**changes) -> _core.LatticePlannerSettings:
-    base = dict(footprint_length=1.55, footprint_width=0.55, min_turning_radius=1.0, cost_weight=0.0)
+    base = dict(
+        footprint_length=1.55, footprint_width=0.55, min_turning_radius=1.0, cost_weight=0.0
+    )
     base.update(changes)
     return _core.LatticePlannerSettings(**base)
 
@@ -35,12 +37,14 @@ def _paint(grid, x0, x1, y0, y1, value=1.0):
 
 def test_straight_line_has_exactly_the_distance_as_length():
     grid = _map()
-    result = _core.LatticePlanner(_settings(goal_tolerance_xy=0.0)).plan(grid, "cost", (0.0, 0.0, 0.0), (10.0, 0.0))
+    planner = _core.LatticePlanner(_settings(goal_tolerance_xy=0.0))
+    result = planner.plan(grid, "cost", (0.0, 0.0, 0.0), (10.0, 0.0))
     assert result.ok and result.status == "success"
     assert result.length == pytest.approx(10.0, abs=1e-9)
     assert result.cost == pytest.approx(10.0, abs=1e-9)
     poses = result.poses
-    assert poses.dtype == np.float64 and poses.shape == (101, 3)  # the start, then one pose per cell
+    assert poses.dtype == np.float64
+    assert poses.shape == (101, 3)  # the start, then one pose per cell
     np.testing.assert_allclose(poses[:, 1:], 0.0, atol=1e-12)
     np.testing.assert_allclose(poses[-1], (10.0, 0.0, 0.0), atol=1e-9)
     assert result.direction.tolist() == [0] + [1] * 100
@@ -71,9 +75,12 @@ def test_statuses_say_why():
     planner = _core.LatticePlanner(_settings())
     start_blocked = planner.plan(grid, "cost", (0.0, 0.0, 0.0), (8.0, 0.0))
     assert (start_blocked.status, start_blocked.block_reason) == ("start_blocked", "lethal_cell")
-    budget = _core.LatticePlanner(_settings(max_expansions=3)).plan(grid, "cost", (2.0, 0.0, 0.0), (9.0, 0.0))
+    small_budget = _core.LatticePlanner(_settings(max_expansions=3))
+    budget = small_budget.plan(grid, "cost", (2.0, 0.0, 0.0), (9.0, 0.0))
     assert budget.status == "budget_exhausted" and budget.expansions == 3
-    rotated = _core.LatticePlanner(_settings(goal_tolerance_xy=0.0, goal_tolerance_yaw=0.1, rotation_cost=0.5))
+    rotated = _core.LatticePlanner(
+        _settings(goal_tolerance_xy=0.0, goal_tolerance_yaw=0.1, rotation_cost=0.5)
+    )
     turn = rotated.plan(grid, "cost", (2.0, 0.0, 0.0), (2.0, 0.0), goal_yaw=math.pi)
     assert turn.ok and turn.cost == pytest.approx(0.5 * math.pi) and turn.length == 0.0
 
