@@ -6,69 +6,86 @@ They parse, call the library (the run itself is ``pipeline.runner.replay``) and 
 from __future__ import annotations
 
 import json
-import sys
-from contextlib import contextmanager
 from pathlib import Path
-from typing import Optional
+from typing import Any, Optional
 
 import typer
 
+from hybridtrav.cli.inputs import (UsageError, at_least_one, checked_setting, existing_file, load_layers,
+                                   message_of, parse_point)
+from hybridtrav.cli.progress import library_messages, replay_with_progress
 from hybridtrav.layers import FUSED_COST
 
+# what a refusal of bad input can be (exit 2); anything else is a defect and keeps its traceback
+BAD_INPUT = (FileNotFoundError, NotADirectoryError, ValueError, KeyError, PermissionError, ImportError)
+INTERRUPTED = 130  # exit status of a run stopped by Ctrl-C (SIGINT); SIGTERM gives 128 + 15 = 143
 
-def _fail(message: str) -> None:
+
+def _fail(message: str, code: int = 2) -> None:
     typer.secho(f"[ERROR] {message}", fg="red", err=True)
-    raise typer.Exit(code=2)
+    raise typer.Exit(code=code)
 
 
-@contextmanager
-def _replay_with_progress(label: str = "hybridtrav"):
-    """``replay`` with a progress bar on the terminal."""
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+def _segmentation_overrides(segmenter: Optional[str], model: Optional[Path]) -> dict:
+    from hybridtrav.config.settings import SegmentationSettings
 
-    from hybridtrav.pipeline.runner import replay
+    section: dict[str, Any] = {}
+    if segmenter is not None:
+        section["kind"] = checked_setting("--segmenter", SegmentationSettings, "kind", segmenter)
+    if model is not None:
+        section["model"] = str(existing_file("--model", model))
+    return {"segmentation": section} if section else {}
 
-    progress = Progress(TextColumn(label), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
-                        transient=not sys.stderr.isatty())
-    task = progress.add_task(label, total=None)
 
-    def run(*args, **kwargs):
-        return replay(*args, on_start=lambda total: progress.update(task, total=total),
-                      on_frame=lambda count, _result: progress.update(task, completed=count), **kwargs)
-
-    with progress:
-        yield run
+def _replay(*args, **kwargs):
+    """replay with progress and the library's messages shown; bad input exits 2, an interrupt 130/143."""
+    try:
+        with library_messages(), replay_with_progress() as replay:
+            return replay(*args, **kwargs)
+    except BAD_INPUT as error:
+        _fail(message_of(error))
+    except KeyboardInterrupt:  # before the first frame (the model load, say): the run wrote nothing
+        _fail("interrupted before the first frame; nothing was written", code=INTERRUPTED)
 
 
 def run_command(
     path: Path = typer.Argument(..., help="RELLIS-3D/simulated sequence folder, or a ROS bag (.bag, .mcap, .db3)."),
-    out: Path = typer.Option(Path("out/run"), help="Output folder."),
+    out: Path = typer.Option(Path("out/run"), help="Output folder (new or empty; see --overwrite)."),
     config: Optional[Path] = typer.Option(None, help="Pipeline YAML (see `hybridtrav dump-config`)."),
     segmenter: Optional[str] = typer.Option(None, help="torchscript, oracle or none (overrides the config)."),
     model: Optional[Path] = typer.Option(None, help="TorchScript model (default: the shipped demo model)."),
-    frames: Optional[int] = typer.Option(None, help="Process at most this many frames."),
+    frames: Optional[int] = typer.Option(None, help="Process at most this many frames (at least 1; default all)."),
     cloud_topic: Optional[str] = typer.Option(None, help="Bags: PointCloud2 topic."),
     image_topic: Optional[str] = typer.Option(None, help="Bags: Image or CompressedImage topic."),
     camera_info_topic: Optional[str] = typer.Option(None, help="Bags: CameraInfo topic."),
     pose_topic: Optional[str] = typer.Option(None, help="Bags: Odometry/PoseWithCovarianceStamped topic, or 'tf'."),
     rerun: bool = typer.Option(False, help="Also record run.rrd (needs the rerun extra)."),
+    overwrite: bool = typer.Option(False, help="Empty --out first if an earlier run wrote it."),
 ) -> None:
-    """Run the hybrid pipeline over a recorded sequence and write the cost maps, pictures and bags."""
-    overrides: dict = {}
-    if segmenter:
-        overrides.setdefault("segmentation", {})["kind"] = segmenter
-    if model:
-        overrides.setdefault("segmentation", {})["model"] = str(model)
+    """Run the hybrid pipeline over a recorded sequence and write the cost maps, pictures and bags.
+
+    Exit status: 0 done, 2 bad input (one line says which and why), 130 stopped by Ctrl-C (143 by
+    SIGTERM) after finishing the frame in hand, with every output of the frames done readable.
+    """
+    try:
+        overrides = _segmentation_overrides(segmenter, model)
+        at_least_one("--frames", frames)
+    except UsageError as error:
+        _fail(str(error))
     if rerun:
         overrides["outputs"] = {"rerun": True}
     topics = {k: v for k, v in dict(cloud_topic=cloud_topic, image_topic=image_topic,
                                     camera_info_topic=camera_info_topic, pose_topic=pose_topic).items() if v}
-    try:
-        with _replay_with_progress() as replay:
-            summary, path, _ = replay(path, out, config, overrides, frames, topics=topics)
-    except (FileNotFoundError, ValueError, KeyError, PermissionError, ImportError) as error:
-        _fail(str(error))
+    summary, path, _ = _replay(path, out, config, overrides, frames, topics=topics, overwrite=overwrite)
     _report(summary, path, out)
+    _exit_if_interrupted(summary)
+
+
+def _shown(value: Any) -> str:
+    """A written output as the user reads it: paths as text, several joined by commas."""
+    if isinstance(value, (list, tuple)):
+        return ", ".join(_shown(v) for v in value)
+    return str(value)
 
 
 def _report(summary, path, out: Path) -> None:
@@ -80,31 +97,43 @@ def _report(summary, path, out: Path) -> None:
         typer.echo(f"planned path: {path.length:.1f} m, cost {path.cost:.1f}")
     typer.echo(f"outputs in {out.resolve()}:")
     for name, written in summary.written.items():
-        typer.echo(f"  {name}: {written}")
+        typer.echo(f"  {name}: {_shown(written)}")
+
+
+def _exit_if_interrupted(summary) -> None:
+    if summary.interrupted:
+        raise typer.Exit(code=128 + summary.signal if summary.signal else INTERRUPTED)
 
 
 def demo_command(
-    out: Path = typer.Option(Path("out/demo"), help="Output folder."),
+    out: Path = typer.Option(Path("out/demo"), help="Output folder (new or empty; see --overwrite)."),
     frames: int = typer.Option(60, help="Frames of the synthetic drive (10 Hz)."),
     seed: int = typer.Option(0, help="World seed."),
-    segmenter: str = typer.Option("torchscript", help="torchscript (the shipped ERFNet) or oracle."),
+    segmenter: str = typer.Option("torchscript", help="torchscript (the shipped ERFNet), oracle or none."),
+    overwrite: bool = typer.Option(False, help="Empty --out first if an earlier run wrote it."),
 ) -> None:
     """Simulate an off-road drive, run everything on it, plan a path, score it against the truth."""
     from hybridtrav.evaluation.scoring import GroundTruth, run_report
+    from hybridtrav.pipeline.run_folder import RunFolder
     from hybridtrav.sim import SimConfig, simulate_sequence
 
-    out.mkdir(parents=True, exist_ok=True)
+    try:
+        overrides = _segmentation_overrides(segmenter, None)
+        at_least_one("--frames", frames)
+        RunFolder(out, overwrite).claim("hybridtrav demo")
+    except BAD_INPUT as error:
+        _fail(message_of(error))
     sequence = out / "sequence"
     typer.echo(f"simulating {frames} frames of world seed {seed} into {sequence} ...")
     simulate_sequence(sequence, SimConfig(seed=seed, frames=frames))
-    with _replay_with_progress() as replay:
-        summary, path, goal = replay(sequence, out, None, {"segmentation": {"kind": segmenter}}, None)
+    summary, path, goal = _replay(sequence, out, None, overrides, None, overwrite=True, keep=("sequence",))
     report, score, crossings = run_report(summary, path, goal, GroundTruth.load(sequence / "ground_truth.npz"))
     (out / "evaluation.json").write_text(json.dumps(report, indent=1) + "\n")
     _report(summary, path, out)
     typer.echo(f"against the simulator's truth: {100 * score.coverage:.1f} % of true obstacle cells lethal, "
                f"{100 * score.false_lethal:.1f} % of true free cells lethal (cells seen by both sensors); "
                f"path points on true lethal cells: {crossings}")
+    _exit_if_interrupted(summary)
 
 
 def dump_config_command(
@@ -117,39 +146,43 @@ def dump_config_command(
 
     try:
         loaded = load_pipeline_config(config)
-    except (ValueError, KeyError) as error:
-        _fail(str(error))
+    except BAD_INPUT as error:
+        _fail(message_of(error))
     typer.echo(yaml.safe_dump(json.loads(loaded.model_dump_json()), sort_keys=False))
 
 
 def plan_command(
     layers: Path = typer.Argument(..., help="A layers.npz written by `run` or `demo`."),
-    start: str = typer.Option(..., help="Start position 'x,y' in metres (map frame)."),
-    goal: str = typer.Option(..., help="Goal position 'x,y' in metres."),
+    start: str = typer.Option(..., help="Start position 'x,y' (or 'x y') in metres, map frame: --start=-14,2.7."),
+    goal: str = typer.Option(..., help="Goal position 'x,y' (or 'x y') in metres."),
     out: Path = typer.Option(Path("out/plan.png"), help="Picture of the cost map with the path."),
     layer: str = typer.Option(FUSED_COST, help="Cost layer to plan on."),
     config: Optional[Path] = typer.Option(None, help="Pipeline YAML (planner and robot settings)."),
 ) -> None:
     """Plan a terrain-aware A* path on a saved cost map and draw it."""
-    from hybridtrav.io.figures import render_frame
-    from hybridtrav.io.npz import load_grid_npz
-    from hybridtrav.pipeline.outputs import cost_view
     from hybridtrav.config.settings import load_pipeline_config
+    from hybridtrav.io.figures import render_frame
     from hybridtrav.pipeline.build import make_footprint_checker
+    from hybridtrav.pipeline.outputs import cost_view
     from hybridtrav.planning.goal import plan_on_grid
 
     try:
-        sx, sy = (float(v) for v in start.split(","))
-        gx, gy = (float(v) for v in goal.split(","))
+        (sx, sy), (gx, gy) = parse_point("--start", start), parse_point("--goal", goal)
+        grid = load_layers(layers)
+        if layer not in grid.layers:
+            raise UsageError(f"--layer {layer!r}: {layers} has no such layer; it has {sorted(grid.layers)}")
+        for flag, (x, y) in (("--start", (sx, sy)), ("--goal", (gx, gy))):
+            if not grid.contains_position(x, y):
+                (cx, cy), (lx, ly) = grid.center, grid.length
+                raise UsageError(f"{flag} {x:g},{y:g} is outside the map of {layers}: x in "
+                                 f"[{cx - lx / 2:g}, {cx + lx / 2:g}], y in [{cy - ly / 2:g}, {cy + ly / 2:g}]")
         settings = load_pipeline_config(config)
-        grid = load_grid_npz(layers).grid
-        goal_cell = grid.index_of(gx, gy)
-        path = plan_on_grid(grid, (sx, sy), goal_cell, settings.planner,
+        path = plan_on_grid(grid, (sx, sy), grid.index_of(gx, gy), settings.planner,
                             make_footprint_checker(settings), layer=layer)
-    except (ValueError, KeyError, FileNotFoundError) as error:
-        _fail(str(error))
+    except BAD_INPUT as error:
+        _fail(message_of(error))
     if path is None:
-        _fail(f"no drivable path from ({sx}, {sy}) to ({gx}, {gy}) on layer {layer}")
+        _fail(f"no drivable path from ({sx:g}, {sy:g}) to ({gx:g}, {gy:g}) on layer {layer}")
     out.parent.mkdir(parents=True, exist_ok=True)
     render_frame(out, cost_view(grid, layer), path_xy=path.positions, goal_xy=(gx, gy), title="planned path")
     typer.echo(f"path: {len(path.cells)} cells, {path.length:.1f} m, cost {path.cost:.1f}; picture {out}")

@@ -19,6 +19,7 @@ present. No-return points (all zeros) are dropped.
 
 from __future__ import annotations
 
+import logging
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -28,10 +29,13 @@ import numpy as np
 import yaml
 
 from hybridtrav.datasets.rellis3d import load_calibration, read_label_image, read_ouster_bin
+from hybridtrav.datasets.sources import warn_missing_parts
 from hybridtrav.pipeline.frame import CameraCalibration, Frame
 
 _IMAGE_DIR, _LABEL_DIR, _SCAN_DIR = "pylon_camera_node", "pylon_camera_node_label_id", "os1_cloud_node_kitti_bin"
 _IMAGE_STEM = re.compile(r"^frame(\d+)-(\d+)_(\d+)$")
+_POINT_BYTES = 16  # float32 x, y, z, intensity
+log = logging.getLogger(__name__)
 
 
 @dataclass
@@ -51,14 +55,52 @@ def _read_image(path: Path) -> np.ndarray:
     return np.ascontiguousarray(cv2.cvtColor(data, cv2.COLOR_BGR2RGB))
 
 
-def _read_matrix_rows(path: Path, columns: int) -> np.ndarray:
+def _read_matrix_rows(path: Path, columns: int, what: str) -> np.ndarray:
+    """The rows of a text file of ``columns`` numbers per line (blank lines and ``#`` comments skipped);
+    ValueError naming the file, the line and what the line should hold (``what``)."""
+    rows = []
+    for number, line in enumerate(path.read_text(errors="replace").splitlines(), start=1):
+        fields = line.split("#", 1)[0].split()
+        if not fields:
+            continue
+        if len(fields) != columns:
+            raise ValueError(f"{path} line {number}: expected {columns} numbers ({what}), got {len(fields)}")
+        try:
+            values = [float(f) for f in fields]
+        except ValueError:
+            bad = next(f for f in fields if not _is_number(f))
+            raise ValueError(f"{path} line {number}: {bad!r} is not a number (expected {what})") from None
+        if not np.all(np.isfinite(values)):
+            raise ValueError(f"{path} line {number}: numbers must be finite (expected {what})")
+        rows.append(values)
+    if not rows:
+        raise ValueError(f"{path} is empty: expected one line of {columns} numbers ({what}) per frame")
+    return np.array(rows, dtype=np.float64)
+
+
+def _is_number(text: str) -> bool:
     try:
-        rows = np.loadtxt(path, ndmin=2)
-    except ValueError as error:
-        raise ValueError(f"{path}: malformed numbers: {error}") from None
-    if rows.shape[1] != columns or not np.isfinite(rows).all():
-        raise ValueError(f"{path}: expected {columns} finite numbers per line, got shape {rows.shape}")
-    return rows
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _checked_scans(scans: dict[int, Path]) -> dict[int, Path]:
+    """Refuse truncated scans up front (not after an hour of processing); warn about empty ones and
+    leave them out (their frames have no cloud)."""
+    sizes = {index: path.stat().st_size for index, path in scans.items()}
+    truncated = sorted(scans[i] for i, size in sizes.items() if size % _POINT_BYTES)
+    if truncated:
+        more = f" (and {len(truncated) - 1} more)" if len(truncated) > 1 else ""
+        raise ValueError(f"{truncated[0]}: size {truncated[0].stat().st_size} bytes is not a multiple of "
+                         f"{_POINT_BYTES} (float32 x, y, z, intensity per point): a truncated scan{more}; "
+                         "copy it again or delete it")
+    empty = sorted(scans[i] for i, size in sizes.items() if size == 0)
+    if empty:
+        more = f" and {len(empty) - 1} more" if len(empty) > 1 else ""
+        log.warning("%s%s: empty scan file (0 bytes), read as a frame without a cloud", empty[0], more)
+    return {i: path for i, path in scans.items() if sizes[i] > 0}
 
 
 def _euler_zyx(roll: float, pitch: float, yaw: float) -> np.ndarray:
@@ -83,6 +125,9 @@ class Rellis3DSequence:
             raise FileNotFoundError(
                 f"{self.folder}: no scans ({_SCAN_DIR}/*.bin) or images ({_IMAGE_DIR}/*.jpg) found"
             )
+        warn_missing_parts(self.folder, len(self._entries), sum(e.scan is None for e in self._entries),
+                           sum(e.image is None for e in self._entries), f"{_SCAN_DIR}/NNNNNN.bin",
+                           f"{_IMAGE_DIR}/frameNNNNNN-*.jpg")
         self.calibration = load_calibration(self.folder, distortion=distortion)
         self._poses = self._read_poses()
         self._stamps = self._read_stamps()
@@ -94,7 +139,7 @@ class Rellis3DSequence:
         return sub if sub.is_dir() else self.folder
 
     def _index(self) -> list[_Entry]:
-        scans = {int(p.stem): p for p in self._sub(_SCAN_DIR).glob("*.bin") if p.stem.isdigit()}
+        scans = _checked_scans({int(p.stem): p for p in self._sub(_SCAN_DIR).glob("*.bin") if p.stem.isdigit()})
         images: dict[int, Path] = {}
         for p in self._sub(_IMAGE_DIR).glob("frame*.jpg"):
             match = _IMAGE_STEM.match(p.stem)
@@ -117,7 +162,7 @@ class Rellis3DSequence:
             if len(self._entries) > 1:
                 raise FileNotFoundError(f"{path} is missing: a sequence of several frames needs its poses")
             return None
-        rows = _read_matrix_rows(path, 12)
+        rows = _read_matrix_rows(path, 12, "a KITTI pose: the 3x4 matrix T_map_lidar row by row")
         if len(rows) <= self._entries[-1].index:
             raise ValueError(f"{path}: {len(rows)} poses, but frame {self._entries[-1].index} exists")
         poses = np.tile(np.eye(4), (len(rows), 1, 1))
@@ -128,7 +173,7 @@ class Rellis3DSequence:
         path = self.folder / "times.txt"
         last = self._entries[-1].index
         if path.is_file():
-            stamps = _read_matrix_rows(path, 1)[:, 0]
+            stamps = _read_matrix_rows(path, 1, "the frame's stamp in seconds")[:, 0]
             if len(stamps) <= last:
                 raise ValueError(f"{path}: {len(stamps)} stamps, but frame {last} exists")
             return stamps
@@ -144,7 +189,7 @@ class Rellis3DSequence:
         meta = self.folder / "sim_meta.yaml"
         if not path.is_file():
             return None
-        rows = _read_matrix_rows(path, 1 + 6 + 36)
+        rows = _read_matrix_rows(path, 1 + 6 + 36, "stamp, x y z roll pitch yaw, 36 covariance values")
         T_body_lidar = np.eye(4)
         if meta.is_file():
             T_body_lidar = np.asarray(yaml.safe_load(meta.read_text()).get("T_body_lidar", np.eye(4)), dtype=float)

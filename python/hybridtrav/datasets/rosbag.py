@@ -100,6 +100,23 @@ class RosbagSequence:
         self.lidar_frame = c.cloud_frame or c.pose_child or c.image_frame
         self.map_frame = map_frame or c.pose_parent or c.buffer_root(self.lidar_frame)
         self._plan = pair_by_stamp(c.cloud_stamps, c.image_stamps, sync_tolerance)
+        given = dict(cloud=cloud_topic, image=image_topic, camera_info=camera_info_topic, pose=pose_topic)
+        self._report_topics(given)
+
+    def _report_topics(self, given: dict[str, str | None]) -> None:
+        """Say which topics are read (the chosen ones marked), and which frames lack a cloud or image."""
+        chosen = []
+        for kind, topic in (("cloud", self.selected.cloud), ("image", self.selected.image),
+                            ("camera_info", self.selected.camera_info), ("pose", self.selected.pose or "tf")):
+            how = "given" if given[kind] else "chosen"
+            chosen.append(f"--{kind.replace('_', '-')}-topic {topic or '(none)'} ({how})")
+        log.info("%s: reading %s", self.path, ", ".join(chosen))
+        from hybridtrav.datasets.sources import warn_missing_parts
+
+        warn_missing_parts(self.path, len(self._plan), sum(p.cloud is None for p in self._plan),
+                           sum(p.image is None for p in self._plan),
+                           f"topic {self.selected.cloud}" if self.selected.cloud else "no PointCloud2 topic",
+                           f"topic {self.selected.image}" if self.selected.image else "no image topic")
 
     def __len__(self) -> int:
         """Number of frames planned (frames without a pose are skipped when iterating)."""

@@ -8,10 +8,33 @@
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 from typing import Iterable, Optional
 
 from hybridtrav.pipeline.frame import Frame
+
+log = logging.getLogger(__name__)
+
+
+def warn_missing_parts(source: str | Path, total: int, without_cloud: int, without_image: int,
+                       cloud_name: str, image_name: str) -> None:
+    """Warn (one line each) when frames of ``source`` lack a LIDAR cloud or a camera image: without
+    clouds the map stays unknown, without images there is no semantic cost."""
+    if total == 0:
+        return
+    if without_cloud == total:
+        log.warning("%s: none of its %d frames has a LIDAR cloud (%s): the elevation map and every cost "
+                    "will stay unknown", source, total, cloud_name)
+    elif without_cloud:
+        log.warning("%s: %d of %d frames have no LIDAR cloud (%s): the map is not updated at those frames",
+                    source, without_cloud, total, cloud_name)
+    if without_image == total:
+        log.warning("%s: none of its %d frames has a camera image (%s): no semantic cost, geometry only",
+                    source, total, image_name)
+    elif without_image:
+        log.warning("%s: %d of %d frames have no camera image (%s): no new semantic evidence at those frames",
+                    source, without_image, total, image_name)
 
 
 def is_bag(path: Path) -> bool:

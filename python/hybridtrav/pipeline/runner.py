@@ -39,11 +39,12 @@ class RunSummary:
     last: Optional[PipelineResult] = None
     last_image: Optional[np.ndarray] = None
     written: dict[str, Path] = field(default_factory=dict)
+    signal: int = 0  # the signal that stopped the run (SIGINT, SIGTERM), 0 if none
 
 
 @contextmanager
 def stop_on_signals() -> Iterator[Callable[[], bool]]:
-    """Yield a function telling whether SIGINT or SIGTERM arrived; restores the handlers after."""
+    """Yield a function giving the signal that arrived (SIGINT or SIGTERM; 0: none yet); restores the handlers after."""
     received: list[int] = []
 
     def handler(signum, _frame) -> None:
@@ -52,7 +53,7 @@ def stop_on_signals() -> Iterator[Callable[[], bool]]:
 
     previous = {s: signal.signal(s, handler) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
-        yield lambda: bool(received)
+        yield lambda: received[0] if received else 0
     finally:
         for s, h in previous.items():
             signal.signal(s, h)
@@ -98,7 +99,7 @@ def run_frames(
         if on_frame is not None:
             on_frame(summary.frames, result)
         if stopped():
-            summary.interrupted = True
+            summary.interrupted, summary.signal = True, int(stopped())
             break
     summary.wall_time = time.perf_counter() - start
     summary.stage_times = {k: v / max(summary.frames, 1) for k, v in totals.items()}
@@ -134,19 +135,29 @@ def plan_ahead(last: PipelineResult, config: PipelineConfig, goal_distance: floa
 def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = None, overrides: Optional[dict] = None,
            max_frames: Optional[int] = None, goal_distance: float = 15.0, topics: Optional[dict] = None,
            on_start: Optional[Callable[[Optional[int]], None]] = None,
-           on_frame: Optional[Callable[[int, PipelineResult], None]] = None):
+           on_frame: Optional[Callable[[int, PipelineResult], None]] = None,
+           overwrite: bool = False, keep: Iterable[str] = ()):
     """Run the pipeline over a source into ``out``, plan ahead of the robot, write everything.
 
     ``config`` is a PipelineConfig, or the path of a pipeline YAML (None: the defaults), with
     ``overrides`` on top. ``on_start(total)`` hears the number of frames (None if unknown) before the
-    first one, ``on_frame(count, result)`` after each. Returns (RunSummary, PlannedPath or None, goal).
+    first one, ``on_frame(count, result)`` after each. ``out`` must be new or empty, or (``overwrite``)
+    an earlier run's folder, emptied first (pipeline/run_folder.py; ``keep``: entries of this run already
+    there). Returns (RunSummary, PlannedPath or None, goal).
     """
     from hybridtrav.datasets.sources import open_source
+    from hybridtrav.pipeline.run_folder import RunFolder
 
+    if max_frames is not None and max_frames < 1:
+        raise ValueError(f"max_frames must be at least 1 (None: every frame), got {max_frames}")
     if not isinstance(config, PipelineConfig):
         config = load_pipeline_config(config, overrides)
     frames = open_source(source_path, topics)
+    folder = RunFolder(out, overwrite, keep)  # refused before the slow model load, emptied only after it
+    if config.segmentation.kind == "torchscript":
+        log.info("loading the segmentation model %s ...", config.segmentation.model or "(the shipped demo model)")
     pipeline = Pipeline(config)
+    folder.claim(source_path)
     outputs = RunOutputs(out, config.outputs)
     if on_start is not None:
         on_start(frame_count(frames, max_frames))
@@ -157,4 +168,5 @@ def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = 
         if summary.last is not None:
             path, goal = plan_ahead(summary.last, config, goal_distance)
         summary.written = outputs.finish(path.positions if path is not None else None, goal, summary.last_image)
+        folder.close(summary.frames, summary.interrupted, summary.written)
     return summary, path, goal

@@ -1,14 +1,16 @@
 """Nothing lost: `hybridtrav run` interrupted by SIGINT or SIGTERM exits cleanly with readable outputs.
 
 A 6-frame simulated sequence (160x100 camera, 60 m world) is replayed in a subprocess; once the
-first frame's picture exists the signal is sent. The run must finish the frame in hand, exit 0 with
-"interrupted after N frames" (N < 6), and leave every output readable (nav2 YAML + image, layers.npz,
-both bags) and no temporary file. A signal landing while a frame is being loaded is tested in
+first frame's picture exists the signal is sent. The run must finish the frame in hand, exit 128 +
+the signal (130 for SIGINT, 143 for SIGTERM, so a script can tell a partial run from a full one)
+with "interrupted after N frames" (N < 6), and leave every output readable (nav2 YAML + image,
+layers.npz, both bags, the run record saying "interrupted") and no temporary file. A signal landing while a frame is being loaded is tested in
 process, with a frame source that raises the signal from inside ``next()``.
 """
 
 from __future__ import annotations
 
+import json
 import os
 import re
 import signal
@@ -23,6 +25,7 @@ import pytest
 
 from hybridtrav.io.nav2 import read_nav2_map
 from hybridtrav.io.npz import load_grid_npz
+from hybridtrav.pipeline.run_folder import RUN_RECORD
 from hybridtrav.pipeline.runner import run_frames
 
 FRAMES = 6
@@ -68,11 +71,13 @@ def check_outputs(out: Path) -> None:
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
 def test_interrupted_run_exits_cleanly_with_readable_outputs(sequence, tmp_path, signum):
     code, output = interrupted_run(sequence, tmp_path / "out", signum)
-    assert code == 0, output
+    assert code == 128 + signum, output
     match = re.search(r"interrupted after (\d+) frames", output)
     assert match, output
     assert 1 <= int(match.group(1)) < FRAMES
     check_outputs(tmp_path / "out")
+    record = json.loads((tmp_path / "out" / RUN_RECORD).read_text())
+    assert record["status"] == "interrupted" and record["frames"] == int(match.group(1))
 
 
 def test_signal_during_frame_loading_stops_after_that_frame():
@@ -90,7 +95,7 @@ def test_signal_during_frame_loading_stops_after_that_frame():
     )
     previous = signal.getsignal(signal.SIGINT)
     summary = run_frames(frames(), pipeline)
-    assert summary.interrupted and summary.frames == 2 and processed == [0, 1]
+    assert summary.interrupted and summary.signal == signal.SIGINT and summary.frames == 2 and processed == [0, 1]
     assert signal.getsignal(signal.SIGINT) is previous  # handlers restored
 
 
