@@ -87,6 +87,11 @@ def check_variables(environ: Mapping[str, str], known: Mapping[str, Any], prefix
             continue
         keys = [key.lower() for key in name[len(prefix):].split(DELIMITER)]
         if len(keys) < 2:
+            section = next((k for k in sorted(known, key=len, reverse=True) if keys[0].startswith(k + "_")), None)
+            if section is not None:  # HYBRIDTRAV_FUSION_ALPHA: one underscore where two are needed
+                fixed = f"{prefix}{section.upper()}{DELIMITER}{keys[0][len(section) + 1:].upper()}"
+                raise SettingsError(f"environment variable {name} is not a setting; did you mean {fixed} "
+                                    f"(two underscores between section and field)?")
             raise SettingsError(f"environment variable {name} is not a setting: settings are "
                                 f"{prefix}<SECTION>{DELIMITER}<FIELD> (sections: {sorted(known)}); "
                                 f"other variables: {sorted(OTHER_VARIABLES)}")

@@ -63,3 +63,19 @@ def merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str, Any
         else:
             merged[key] = value
     return merged
+
+
+def describe_validation_error(error: Any) -> str:
+    """A pydantic ValidationError as one line per problem, ``section.field: what is wrong (got value)``,
+    without pydantic's type codes and links."""
+    problems = []
+    for item in error.errors():
+        where = ".".join(str(part) for part in item["loc"])
+        if item["type"] == "extra_forbidden":
+            problems.append(f"{where}: not a setting (`hybridtrav dump-config` prints every setting)")
+            continue
+        message = item["msg"].removeprefix("Value error, ")
+        got = item.get("input")
+        shown = "" if isinstance(got, (dict, list)) or got is None else f" (got {got!r})"
+        problems.append(f"{where + ': ' if where else ''}{message[0].lower() + message[1:]}{shown}")
+    return "; ".join(problems)

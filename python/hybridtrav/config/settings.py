@@ -20,7 +20,8 @@ import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 from hybridtrav.config.environment import ENV_PREFIX, check_variables, environment_overrides
-from hybridtrav.config.loading import SettingsError, load_yaml, merge, preset_path, shipped_config
+from hybridtrav.config.loading import (SettingsError, describe_validation_error, load_yaml, merge, preset_path,
+                                      shipped_config)
 from hybridtrav.geometry.robots import RobotPreset, load_robot_preset
 from hybridtrav.geometry.traversability import GeometricTraversabilityConfig
 from hybridtrav.layers import ELEVATION, FUSED_COST, GEOMETRIC_COST, SEMANTIC_COST
@@ -157,4 +158,4 @@ def load_pipeline_config(
         return PipelineConfig.model_validate(data)
     except ValidationError as error:
         source = f" (from {path})" if path is not None else ""
-        raise SettingsError(f"invalid pipeline configuration{source}: {error}") from None
+        raise SettingsError(f"invalid pipeline configuration{source}: {describe_validation_error(error)}") from None
