@@ -33,3 +33,15 @@ def test_variables_that_are_not_settings_are_allowed(monkeypatch):
     monkeypatch.setenv("HYBRIDTRAV_OUTPUTS__BAGS", "[ros1]")
     config = load_pipeline_config()
     assert config.fusion.alpha == 0.7 and config.mapper.fusion.slope_prior == 0.2 and config.outputs.bags == ["ros1"]
+
+
+def test_one_underscore_suggests_the_setting(monkeypatch):
+    monkeypatch.setenv("HYBRIDTRAV_FUSION_ALPHA", "0.7")
+    with pytest.raises(SettingsError) as caught:
+        load_pipeline_config()
+    assert str(caught.value) == ("environment variable HYBRIDTRAV_FUSION_ALPHA is not a setting; did you mean "
+                                 "HYBRIDTRAV_FUSION__ALPHA (two underscores between section and field)?")
+    monkeypatch.delenv("HYBRIDTRAV_FUSION_ALPHA")
+    monkeypatch.setenv("HYBRIDTRAV_SEMANTIC_COSTS_X", "1")  # the longest matching section is suggested
+    with pytest.raises(SettingsError, match="did you mean HYBRIDTRAV_SEMANTIC_COSTS__X"):
+        load_pipeline_config()

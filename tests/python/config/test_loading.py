@@ -30,3 +30,15 @@ def test_load_yaml_refuses_bad_files(tmp_path):
 def test_unknown_preset_lists_choices():
     with pytest.raises(KeyError, match="no shipped nothing preset"):
         preset_path("nothing", "x")
+
+
+def test_validation_errors_read_as_one_line_per_problem():
+    from hybridtrav.config.settings import load_pipeline_config
+
+    with pytest.raises(SettingsError) as caught:
+        load_pipeline_config(overrides={"fusion": {"alpha": -1}, "mapper": {"resolutoin": 0.2},
+                                        "segmentation": {"kind": "erfnet"}}, use_environment=False)
+    message = str(caught.value)
+    assert message == ("invalid pipeline configuration: mapper.resolutoin: not a setting (`hybridtrav dump-config` "
+                       "prints every setting); segmentation.kind: input should be 'oracle', 'torchscript' or "
+                       "'none' (got 'erfnet'); fusion.alpha: input should be greater than or equal to 0 (got -1)")
