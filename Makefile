@@ -99,7 +99,7 @@ bench: build
 	$(PY) benchmarks/run.py --build-dir $(BUILD_DIR) --results benchmarks/RESULTS.md
 
 demo: build
-	$(PY) -m hybridtrav demo --out $(DEMO_OUT)
+	$(PY) -m hybridtrav demo --out $(DEMO_OUT) --overwrite
 
 clean:
 	rm -rf build out python/hybridtrav/_core*.so

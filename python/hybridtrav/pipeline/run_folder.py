@@ -1,7 +1,8 @@
 """The output folder of a run holds that run's files only.
 
 A run writes into a new or empty folder. A folder that already holds files is refused, unless
-``overwrite`` is asked for and the folder is one that hybridtrav wrote (it holds ``RUN_RECORD``):
+``overwrite`` is asked for and the folder is one that hybridtrav wrote (it holds ``RUN_RECORD``, or
+the ``layers.npz`` and ``cost_map.yaml`` of a run made before the record existed):
 then everything in it is removed first, so that no file of the earlier run (``frames/000042.png``
 of a longer drive, say) is left beside the new ones. A folder hybridtrav did not write (a home
 folder given by mistake) is never emptied. The check is done before anything slow happens
@@ -23,6 +24,7 @@ from typing import Any, Iterable, Mapping
 from hybridtrav.io.atomic import atomic_write, check_output_folder
 
 RUN_RECORD = "hybridtrav_run.json"
+LEGACY_RUN = {"layers.npz", "cost_map.yaml"}  # what every run wrote before RUN_RECORD existed
 
 
 class OutputFolderError(ValueError):
@@ -49,7 +51,7 @@ class RunFolder:
             raise OutputFolderError(
                 f"output folder {self.folder} is not empty ({_listing(self.earlier)}); pass --overwrite to "
                 "replace an earlier run's outputs, or choose a new --out")
-        if self.earlier and RUN_RECORD not in self.earlier:
+        if self.earlier and not (RUN_RECORD in self.earlier or LEGACY_RUN <= set(self.earlier)):
             raise OutputFolderError(
                 f"output folder {self.folder} holds files that hybridtrav did not write ({_listing(self.earlier)}; "
                 f"no {RUN_RECORD}), so --overwrite will not empty it; choose a new or empty --out")

@@ -178,3 +178,10 @@ def test_dump_config_prints_every_setting_and_refuses_misspelt_keys(tmp_path):
     message = one_line_error(runner.invoke(app, ["dump-config", "--config", str(misspelt)]))
     assert message == (f"[ERROR] invalid pipeline configuration (from {misspelt}): mapper.resolutoin: not a setting "
                        "(`hybridtrav dump-config` prints every setting)")
+
+
+def test_demo_refuses_a_non_empty_folder_before_simulating(tmp_path):
+    (tmp_path / "notes.txt").write_text("keep")
+    message = one_line_error(runner.invoke(app, ["demo", "--out", str(tmp_path), "--frames", "2"]))
+    assert f"output folder {tmp_path} is not empty (notes.txt)" in message
+    assert [p.name for p in tmp_path.iterdir()] == ["notes.txt"]

@@ -78,3 +78,10 @@ def test_bad_input_leaves_the_earlier_run_even_with_overwrite(tmp_path):
     with pytest.raises(ValueError, match="max_frames must be at least 1"):
         replay(tmp_path / "missing", folder, max_frames=0, overwrite=True)
     assert (folder / "frames" / "000041.png").is_file()
+
+
+def test_a_run_from_before_the_record_counts_as_an_earlier_run(tmp_path):
+    for name in ("layers.npz", "cost_map.yaml", "drive.gif"):
+        (tmp_path / name).write_bytes(b"x")
+    RunFolder(tmp_path, overwrite=True).claim("new")
+    assert [p.name for p in tmp_path.iterdir()] == [RUN_RECORD]
