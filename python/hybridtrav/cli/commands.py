@@ -125,7 +125,10 @@ def demo_command(
         _fail(message_of(error))
     sequence = out / "sequence"
     typer.echo(f"simulating {frames} frames of world seed {seed} into {sequence} ...")
-    simulate_sequence(sequence, SimConfig(seed=seed, frames=frames))
+    try:
+        simulate_sequence(sequence, SimConfig(seed=seed, frames=frames))
+    except KeyboardInterrupt:
+        _fail("interrupted while simulating the drive; nothing was run", code=INTERRUPTED)
     summary, path, goal = _replay(sequence, out, None, overrides, None, overwrite=True, keep=("sequence",))
     report, score, crossings = run_report(summary, path, goal, GroundTruth.load(sequence / "ground_truth.npz"))
     (out / "evaluation.json").write_text(json.dumps(report, indent=1) + "\n")

@@ -87,8 +87,9 @@ def test_missing_and_broken_files(tmp_path, rellis_sample_dir):
 
 
 @pytest.mark.parametrize("text, expected", [
-    ("1 2 3\n", r"poses.txt line 1: expected 12 numbers \(a KITTI pose: the 3x4 matrix T_map_lidar row by row\), got 3"),
-    ("# header\n" + "1 0 0 0 0 1 0 0 0 0 1 0\n" + "1 0 0 x 0 1 0 0 0 0 1 0\n", r"poses.txt line 3: 'x' is not a number"),
+    ("1 2 3\n",
+     r"poses.txt line 1: expected 12 numbers \(a KITTI pose: the 3x4 matrix T_map_lidar row by row\), got 3"),
+    ("# header\n1 0 0 0 0 1 0 0 0 0 1 0\n1 0 0 x 0 1 0 0 0 0 1 0\n", r"poses.txt line 3: 'x' is not a number"),
     ("1 0 0 nan 0 1 0 0 0 0 1 0\n" * 2, r"poses.txt line 1: numbers must be finite"),
     ("\n", r"poses.txt is empty: expected one line of 12 numbers"),
 ])

@@ -4,8 +4,9 @@ A 6-frame simulated sequence (160x100 camera, 60 m world) is replayed in a subpr
 first frame's picture exists the signal is sent. The run must finish the frame in hand, exit 128 +
 the signal (130 for SIGINT, 143 for SIGTERM, so a script can tell a partial run from a full one)
 with "interrupted after N frames" (N < 6), and leave every output readable (nav2 YAML + image,
-layers.npz, both bags, the run record saying "interrupted") and no temporary file. A signal landing while a frame is being loaded is tested in
-process, with a frame source that raises the signal from inside ``next()``.
+layers.npz, both bags, the run record saying "interrupted") and no temporary file. A signal
+landing while a frame is being loaded is tested in process, with a frame source that raises the
+signal from inside ``next()``.
 """
 
 from __future__ import annotations
