@@ -5,7 +5,8 @@ it, no command line needed): frames are processed in order with `Pipeline.proces
 to `RunOutputs`, a path is planned on the last map towards a goal ahead of the robot, and the
 end-of-run files are written. SIGINT/SIGTERM are caught for the whole run: the current frame is
 finished, the outputs of finished frames are closed and published, and the run reports that it was
-interrupted.
+interrupted (and by which signal, so the command line can exit 128 + signal). The output folder
+holds this run's files only (pipeline/run_folder.py).
 """
 
 from __future__ import annotations
@@ -43,8 +44,9 @@ class RunSummary:
 
 
 @contextmanager
-def stop_on_signals() -> Iterator[Callable[[], bool]]:
-    """Yield a function giving the signal that arrived (SIGINT or SIGTERM; 0: none yet); restores the handlers after."""
+def stop_on_signals() -> Iterator[Callable[[], int]]:
+    """Yield a function giving the signal that arrived (SIGINT or SIGTERM; 0, false: none yet);
+    restores the handlers after."""
     received: list[int] = []
 
     def handler(signum, _frame) -> None:
@@ -65,7 +67,7 @@ def run_frames(
     outputs: Optional[RunOutputs] = None,
     max_frames: Optional[int] = None,
     on_frame: Optional[Callable[[int, PipelineResult], None]] = None,
-    stopped: Optional[Callable[[], bool]] = None,
+    stopped: Optional[Callable[[], int]] = None,
 ) -> RunSummary:
     """Process ``frames`` in order (at most ``max_frames``), handing each map to ``outputs``.
 
