@@ -35,15 +35,24 @@ class Context:
     quick: bool
 
 
+# The instruction-set flags that decide which fast paths a benchmark could take (vector width, FMA,
+# bfloat16/AMX for the segmentation network); named in every section so rows from different CPUs
+# are never compared unknowingly.
+RELEVANT_CPU_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512_vnni", "avx512_bf16", "amx_bf16", "amx_int8")
+
+
 def machine_description() -> str:
     cpu = platform.processor() or platform.machine()
     try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                cpu = line.split(":", 1)[1].strip()
-                break
+        cpuinfo = Path("/proc/cpuinfo").read_text().splitlines()
     except OSError:
-        pass
+        cpuinfo = []
+    models = [line.split(":", 1)[1].strip() for line in cpuinfo if line.startswith("model name")]
+    flag_lines = [line.split(":", 1)[1].split() for line in cpuinfo if line.startswith("flags")]
+    cpu = models[0] if models else cpu
+    flags = set(flag_lines[0]) if flag_lines else set()
+    shown = " ".join(f for f in RELEVANT_CPU_FLAGS if f in flags) or "flags unknown"
+    cpu = f"{cpu} [{shown}]"
     os_name = platform.platform()
     try:
         for line in Path("/etc/os-release").read_text().splitlines():
