@@ -38,6 +38,11 @@ TEST(GeometricCost, IsOneExactlyWhenACriticalValueIsExceeded) {
     EXPECT_EQ(geometric_cost(0.0f, 0.0f, 0.2f * above, c), 1.0f);
     EXPECT_NEAR(geometric_cost(0.5f * below, 0.0f, 0.0f, c), 0.5 * 0.999, 1e-6);
     EXPECT_LT(geometric_cost(0.5f * below, 0.1f * below, 0.2f * below, c), 1.0f);
+    // Exactly at a limit is not over it, although 0.2f > 0.2 in double (the step filter stores
+    // tau = h_crit for a step seen by too few cells; that must stay below lethal).
+    EXPECT_NEAR(geometric_cost(0.0f, 0.0f, 0.2f, c), 0.2, 1e-6);
+    EXPECT_NEAR(geometric_cost(0.0f, 0.1f, 0.0f, c), 0.3, 1e-6);
+    EXPECT_NEAR(geometric_cost(0.5f, 0.0f, 0.0f, c), 0.5, 1e-6);
 }
 
 TEST(GeometricCost, UnknownPropertiesGiveUnknownUnlessAKnownOneIsLethal) {

@@ -67,8 +67,13 @@ void GeometricConfig::validate() const {
 }
 
 float geometric_cost(float slope, float roughness, float step, const GeometricConfig& config) {
-    // A known property over its limit is lethal whatever the others are (NaN > x is false).
-    if (slope > config.critical_slope || roughness > config.critical_roughness || step > config.critical_step) {
+    // A known property over its limit is lethal whatever the others are (NaN > x is false). The
+    // layers are float: compare with the limits rounded to float, so that a value stored as exactly
+    // the limit (the step filter's floor tau = h_crit for a poorly supported step) is at the limit,
+    // not over it. Compared in double, 0.2f > 0.2 held and every such cell was lethal
+    // (docs/lethal.md: a fifth to a third of the false lethal cells on the evaluation worlds).
+    if (slope > static_cast<float>(config.critical_slope) || roughness > static_cast<float>(config.critical_roughness) ||
+        step > static_cast<float>(config.critical_step)) {
         return 1.0f;
     }
     if (!std::isfinite(slope) || !std::isfinite(roughness) || !std::isfinite(step)) {

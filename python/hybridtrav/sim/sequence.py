@@ -16,7 +16,7 @@ from hybridtrav.sim.appearance import Appearance
 from hybridtrav.sim.camera_render import PinholeCamera, render
 from hybridtrav.sim.drive import drive_poses, simulate_odometry, stamps
 from hybridtrav.sim.geometry import euler_from_rotation
-from hybridtrav.sim.ground_truth import RobotLimits, traversability_truth
+from hybridtrav.sim.ground_truth import DEFAULT_ROBOT, RobotLimits, traversability_truth
 from hybridtrav.sim.lidar import os1_64, scan, vlp_32c
 from hybridtrav.sim.world import World
 from hybridtrav.sim.world_gen import generate_world
@@ -113,7 +113,8 @@ def simulate_sequence(
     finally:
         _JOB.clear()
     t_frames = time.perf_counter() - t_frames
-    truth = traversability_truth(world, RobotLimits())
+    # the robot the pipeline defaults to: one definition of lethal for truth and map (docs/lethal.md)
+    truth = traversability_truth(world, RobotLimits.from_robot(DEFAULT_ROBOT, world.terrain.resolution))
     eul = np.array([euler_from_rotation(p[:3, :3]) for p in odom])
     meta = {
         "generator": "hybridtrav.sim",

@@ -21,7 +21,10 @@ geometric:
   plane_fit_radius: 0.5       # m
   step_first_radius: 0.1      # m: a 3 x 3 window at 0.1 m
   step_second_radius: 0.4     # m: 7 x 7 at 0.1 m
-  step_critical_cells: 12     # a lone high cell (9 cells see it) is down-weighted to 9/12
+  step_critical_cells: 1      # every step over h_crit counts, however few cells see it (docs/lethal.md):
+                              # a partly seen ledge edge is as lethal as a long one, and a 0.2 m spike
+                              # is beyond the LIDAR's noise (2 cm); 12 had the same verdicts only by a
+                              # float-rounding accident (0.2f > 0.2) fixed in geometric_cost
   step_count_ratio: 1.0       # count cells whose first-window step exceeds h_crit (as traversability_estimation)
   min_valid_fraction: 0.5
 footprint:
