@@ -1,0 +1,113 @@
+"""Multi-world evaluation as a benchmark: the pipeline on 10 simulated worlds, three segmenters.
+
+Figures (``hybridtrav.evaluation_worlds``; definitions in docs/lethal.md and the module docstring):
+per segmenter, the mean and worst true-obstacle recall and false lethal share on the cells seen by
+LIDAR and camera and on the cells seen by the LIDAR, plan success, path points on true lethal cells
+and the planned path's cost over the true-map optimum; and the wall time of the whole evaluation
+(simulation of uncached worlds included), run at ``nice -n 10`` on the shared 2-core machine.
+
+``--quick`` (and ``make bench`` with quick set): 2 worlds x 10 frames, oracle and geometry only.
+The full run writes the per-world tables to ``benchmarks/results/worlds.md`` and the plot to
+``docs/images/worlds_recall_false_lethal.png``. Run alone with
+``nice -n 10 python benchmarks/bench_worlds.py [--quick] [--seeds 11,23] [--out DIR]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+PLOT = HERE.parent / "docs" / "images" / "worlds_recall_false_lethal.png"
+
+
+def evaluate(quick: bool, seeds=None, out_dir: Path | None = None, segmenters=None, erfnet_seeds=None):
+    from hybridtrav.evaluation_worlds import HELDOUT_SEEDS, INVESTIGATION_SEEDS, QUICK_SEEDS, evaluate_worlds
+
+    if seeds is None:
+        seeds = QUICK_SEEDS if quick else INVESTIGATION_SEEDS + HELDOUT_SEEDS
+    if segmenters is None:
+        segmenters = ("oracle", "none") if quick else ("oracle", "torchscript", "none")
+    out_dir = out_dir or Path("/tmp/hybridtrav_worlds") / ("quick" if quick else "full")
+    frames = 10 if quick else 60
+    return evaluate_worlds(seeds, segmenters, frames=frames, out_dir=out_dir, progress=print,
+                           segmenter_seeds={"torchscript": erfnet_seeds} if erfnet_seeds is not None else None)
+
+
+def cached_erfnet_seeds(seeds, frames: int) -> list[int]:
+    """The seeds whose drive has every ERFNet mask cached (``--erfnet-cached``)."""
+    from hybridtrav.evaluation_worlds import DEFAULT_CACHE, cached_masks
+
+    return [s for s in seeds if cached_masks(DEFAULT_CACHE / f"seed{s:03d}_f{frames}") >= frames]
+
+
+def rows_of(results) -> list[dict]:
+    rows = [{"figure": f"evaluation of {len(results.seeds)} worlds x {results.frames} frames, "
+                       f"{len(results.segmenters)} segmenters, wall time", "value": round(results.seconds, 1),
+             "unit": "s", "note": "nice -n 10, shared 2-core machine; simulation of uncached worlds and ERFNet "
+                                  "masks (cached per image after the first run) included"}]
+    for name in results.segmenters:
+        a = results.aggregate(name)
+        for cells, label in (("lidar_camera", "LIDAR+camera cells"), ("lidar", "LIDAR cells")):
+            c = a[cells]
+            for key, unit_label, target in (("recall_mean", "recall mean", ">= 97 % (oracle)"),
+                                            ("recall_worst", "recall worst world", ">= 90 % (oracle)"),
+                                            ("false_lethal_mean", "false lethal mean", ""),
+                                            ("false_lethal_worst", "false lethal worst world", "<= 5 % (oracle)")):
+                value = c[key]
+                rows.append({"figure": f"{name}: {unit_label}, {label}",
+                             "value": None if value is None else round(100 * value, 2), "unit": "%",
+                             "target": target if cells == "lidar_camera" else ""})
+        p = a["plan"]
+        rows.append({"figure": f"{name}: plan success (worlds whose true map has a path)",
+                     "value": p["success"], "unit": f"of {p['worlds_with_true_path']}", "target": ">= 95 % (oracle)"})
+        rows.append({"figure": f"{name}: planned points on true lethal cells", "value": p["points_on_true_lethal"],
+                     "unit": "points", "target": "0"})
+        rows.append({"figure": f"{name}: planned path cost / true-map optimum, mean",
+                     "value": None if p["cost_ratio_mean"] is None else round(p["cost_ratio_mean"], 3),
+                     "unit": "x", "target": "<= 1.10 (oracle)"})
+    return rows
+
+
+def run(ctx) -> list[dict]:
+    results = evaluate(ctx.quick)
+    if not ctx.quick:
+        (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
+        shutil.copyfile(Path("/tmp/hybridtrav_worlds/full/worlds.png"), PLOT)
+    return rows_of(results)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="2 worlds x 10 frames, oracle and geometry only")
+    parser.add_argument("--seeds", help="comma-separated world seeds (never 0)")
+    parser.add_argument("--segmenters", help="comma-separated: oracle, torchscript, none")
+    parser.add_argument("--out", type=Path, help="output folder (worlds.json, worlds.md, worlds.png)")
+    parser.add_argument("--erfnet-cached", action="store_true",
+                        help="run ERFNet only on the worlds whose masks are all cached (it costs seconds per frame)")
+    parser.add_argument("--write-docs", action="store_true",
+                        help="also write benchmarks/results/worlds.md and the plot in docs/images/")
+    args = parser.parse_args()
+    seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else None
+    segmenters = args.segmenters.split(",") if args.segmenters else None
+    start = time.perf_counter()
+    erfnet = None
+    if args.erfnet_cached:
+        from hybridtrav.evaluation_worlds import HELDOUT_SEEDS, INVESTIGATION_SEEDS
+
+        erfnet = cached_erfnet_seeds(seeds or INVESTIGATION_SEEDS + HELDOUT_SEEDS, 10 if args.quick else 60)
+        print(f"ERFNet on the worlds with cached masks: {erfnet}")
+    results = evaluate(args.quick, seeds, args.out, segmenters, erfnet)
+    if args.write_docs:
+        (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
+        results.plot(PLOT)
+    print(results.markdown())
+    print(results.breakdown_markdown())
+    print(f"total {time.perf_counter() - start:.0f} s")
+
+
+if __name__ == "__main__":
+    main()

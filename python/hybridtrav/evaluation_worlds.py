@@ -1,0 +1,319 @@
+"""Multi-world evaluation: the pipeline on simulated worlds it was never tuned on, scored against the truth.
+
+For every world seed, one 60-frame drive is simulated once and cached on disk (``cache_dir``, under
+/tmp by default); every segmenter (``oracle``, ``torchscript`` = the shipped ERFNet, ``none`` =
+geometry only) replays the *same* sequence. The truth is recomputed from the world with the current
+definition of lethal (``docs/lethal.md``, ``sim/ground_truth.py``) for the robot the pipeline uses,
+so cached sequences stay valid when that definition changes.
+
+Scores on the last frame's map (all on the same cells for every segmenter of a world):
+
+* **cells seen by the LIDAR**: map cells with a known geometric cost; **cells seen by LIDAR and
+  camera**: those of them that the camera has seen (a known semantic cost in the oracle's run, or
+  the first camera run's: visibility is a matter of geometry, not of the segmenter);
+* **recall** (true-obstacle recall): share of truly lethal cells with a map-lethal cell (fused cost
+  >= 1) within ``margin``; **false lethal**: share of true free cells (farther than ``margin`` from
+  every truly lethal node) that the map marks lethal (``evaluation.py``'s definitions);
+* **misses** by ``true class/truth cause`` (cause: ``class`` = lethal by its class, ``step``,
+  ``slope``) and **false lethal** by ``true class/map cause`` (``semantic``, ``step``, ``slope``,
+  ``roughness``), counted on the LIDAR cells;
+* **planning** (``evaluation_worlds_planning.py``): from the robot to a goal 15 m ahead chosen on the
+  true cost map among cells the LIDAR has seen; success, path points on true lethal cells, and the
+  planned path's cost on the true map over the optimal true-map path's cost.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+log = logging.getLogger(__name__)
+
+SEGMENTERS = ("oracle", "torchscript", "none")
+DEFAULT_CACHE = Path("/tmp/hybridtrav_worlds")
+# Seeds of record (never 0, the demo's world). The investigation seeds were looked at while fixing
+# the definition of lethal (docs/lethal.md); the held-out ones were not, until the final run.
+INVESTIGATION_SEEDS = (11, 23, 37, 41)
+HELDOUT_SEEDS = (5, 17, 29, 53, 61, 73)
+QUICK_SEEDS = (11, 23)
+
+
+@dataclass
+class CellScore:
+    """Recall of true obstacles and false lethal share on one set of cells."""
+
+    cells: int
+    obstacle_cells: int
+    free_cells: int
+    recall: float
+    false_lethal: float
+
+
+@dataclass
+class WorldRow:
+    """One world with one segmenter: scores on both cell sets, the miss breakdown and the plan."""
+
+    seed: int
+    segmenter: str
+    heldout: bool
+    lidar: CellScore
+    lidar_camera: CellScore
+    misses: dict[str, int] = field(default_factory=dict)
+    false_lethal_causes: dict[str, int] = field(default_factory=dict)
+    plan: dict = field(default_factory=dict)
+    seconds: float = 0.0
+
+
+def sequence_for(seed: int, frames: int, cache_dir: Path = DEFAULT_CACHE) -> Path:
+    """The cached simulated drive of ``seed`` with ``frames`` frames (simulated on first use)."""
+    from hybridtrav.sim import SimConfig, simulate_sequence
+
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"world seeds must be integers >= 0, got {seed!r}")
+    if seed == 0:
+        raise ValueError("seed 0 is the demo's world, which the project was built around; evaluate other seeds")
+    if not isinstance(frames, (int, np.integer)) or frames < 1:
+        raise ValueError(f"frames must be an integer >= 1, got {frames!r}")
+    folder = Path(cache_dir) / f"seed{int(seed):03d}_f{int(frames)}"
+    marker = folder / ".complete"
+    config = SimConfig(seed=int(seed), frames=int(frames), workers=2)
+    expected = json.dumps({"seed": int(seed), "frames": int(frames)})
+    if marker.is_file() and marker.read_text() == expected:
+        return folder
+    log.info("simulating world %d (%d frames) into %s", seed, frames, folder)
+    simulate_sequence(folder, config)
+    marker.write_text(expected)
+    return folder
+
+
+class CachingSegmenter:
+    """Wraps a segmenter and keeps its masks on disk, keyed by the image's bytes: the network runs once
+    per image of a cached drive (ERFNet costs seconds per frame on the 2-core machine), and a rerun
+    after a change elsewhere (the truth, the geometry) reuses the masks."""
+
+    def __init__(self, inner, folder: Path):
+        self.inner, self.folder = inner, Path(folder)
+        self.folder.mkdir(parents=True, exist_ok=True)
+
+    def segment(self, image: np.ndarray, output_size=None) -> np.ndarray:
+        import hashlib
+
+        import cv2
+
+        key = hashlib.sha1(np.ascontiguousarray(image).tobytes()).hexdigest()[:20]
+        path = self.folder / f"{key}_{output_size[0]}x{output_size[1]}.png" if output_size else self.folder / f"{key}.png"
+        if path.is_file():
+            mask = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
+            if mask is not None:
+                return mask
+        mask = self.inner.segment(image, output_size=output_size)
+        partial = path.with_suffix(".part.png")
+        cv2.imwrite(str(partial), mask)
+        partial.replace(path)
+        return mask
+
+
+def _segmenter_for(config, sequence: Path):
+    """The configured segmenter; the TorchScript one behind a mask cache in the sequence folder."""
+    import hashlib
+
+    from hybridtrav.pipeline_parts import demo_model_path, make_segmenter
+
+    inner = make_segmenter(config)
+    if inner is None:
+        return None
+    model = Path(config.segmentation.model) if config.segmentation.model else demo_model_path()
+    digest = hashlib.sha1(model.read_bytes()).hexdigest()[:12]
+    return CachingSegmenter(inner, Path(sequence) / f"masks_{model.stem}_{digest}")
+
+
+def cached_masks(sequence: Path) -> int:
+    """How many ERFNet masks of the shipped model are cached for ``sequence`` (one per image)."""
+    return sum(len(list(folder.glob("*x*.png"))) for folder in Path(sequence).glob("masks_*"))
+
+
+def run_drive(sequence: Path, segmenter: str, robot: str = "warthog"):
+    """Replay ``sequence`` through the pipeline with ``segmenter``; (last map, T_map_lidar, config)."""
+    from hybridtrav.datasets.sources import open_source
+    from hybridtrav.pipeline import Pipeline
+    from hybridtrav.pipeline_config import load_pipeline_config
+    from hybridtrav.runner import run_frames
+
+    if segmenter not in SEGMENTERS:
+        raise ValueError(f"segmenter must be one of {SEGMENTERS}, got {segmenter!r}")
+    config = load_pipeline_config(None, {"segmentation": {"kind": segmenter}, "robot": robot}, use_environment=False)
+    pipeline = Pipeline(config, segmenter=_segmenter_for(config, sequence))
+    summary = run_frames(open_source(sequence), pipeline, None, None)
+    if summary.last is None:
+        raise ValueError(f"{sequence}: no frames")
+    return summary.last.grid, summary.last.T_map_lidar, config
+
+
+def truth_of_world(seed: int, robot: str = "warthog"):
+    """The world of ``seed`` and its truth under the current definition of lethal for ``robot``."""
+    from hybridtrav.sim import generate_world
+    from hybridtrav.sim.ground_truth import RobotLimits, traversability_truth
+
+    world = generate_world(int(seed))
+    return traversability_truth(world, RobotLimits.from_robot(robot, world.terrain.resolution))
+
+
+def truth_on_grid(truth, grid) -> dict[str, np.ndarray]:
+    """The truth rasters at the map's cell centres (nearest node): lethal, near-lethal band inputs, cost,
+    class id and cause (0 free, 1 class, 2 step, 3 slope)."""
+    from hybridtrav.evaluation import cell_centres
+
+    x, y = cell_centres(grid)
+    rows, cols = truth.cost.shape
+    col = np.clip(np.rint((x - truth.origin[0]) / truth.resolution).astype(int), 0, cols - 1)
+    row = np.clip(np.rint((y - truth.origin[1]) / truth.resolution).astype(int), 0, rows - 1)
+    limits = truth.limits
+    cause = np.where(truth.semantic_cost >= 1.0, 1, np.where(truth.step_m > limits.max_step_m, 2,
+                     np.where(truth.slope_deg > limits.max_slope_deg, 3, 0)))
+    return {"lethal": truth.lethal[row, col], "cost": truth.cost[row, col], "class_id": truth.class_id[row, col],
+            "cause": cause[row, col], "row": row, "col": col}
+
+
+def _dilate(mask: np.ndarray, cells: int) -> np.ndarray:
+    from hybridtrav.evaluation import _dilate as dilate
+
+    return dilate(mask, cells)
+
+
+def score_cells(map_lethal: np.ndarray, true_lethal: np.ndarray, near_true: np.ndarray, cells: np.ndarray,
+                margin_cells: int) -> CellScore:
+    """Recall and false lethal on the boolean set ``cells`` (see the module docstring)."""
+    obstacle = cells & true_lethal
+    free = cells & ~near_true
+    covered = obstacle & _dilate(map_lethal, margin_cells)
+    n_obstacle, n_free = int(obstacle.sum()), int(free.sum())
+    return CellScore(cells=int(cells.sum()), obstacle_cells=n_obstacle, free_cells=n_free,
+                     recall=float(covered.sum() / n_obstacle) if n_obstacle else float("nan"),
+                     false_lethal=float((free & map_lethal).sum() / n_free) if n_free else float("nan"))
+
+
+_TRUTH_CAUSES = {1: "class", 2: "step", 3: "slope"}
+
+
+def _class_name(raw_id: int) -> str:
+    from hybridtrav.ontology import by_raw_id
+
+    try:
+        return by_raw_id(int(raw_id)).name
+    except (KeyError, ValueError):
+        return f"id{int(raw_id)}"
+
+
+def _count(keys: np.ndarray, labels: np.ndarray) -> dict[str, int]:
+    out: dict[str, int] = {}
+    for cls, lab in zip(keys.tolist(), labels.tolist()):
+        name = f"{_class_name(cls)}/{lab}"
+        out[name] = out.get(name, 0) + 1
+    return dict(sorted(out.items(), key=lambda kv: -kv[1]))
+
+
+def map_causes(grid, geometric) -> np.ndarray:
+    """Why each map cell is lethal: 'semantic', 'step', 'slope', 'roughness' (first that holds) or ''."""
+    with np.errstate(invalid="ignore"):
+        tests = (("semantic", np.array(grid["semantic_cost"]) >= 1.0),
+                 ("step", np.array(grid["step_height"]) > geometric.critical_step),
+                 ("slope", np.array(grid["slope"]) > geometric.critical_slope),
+                 ("roughness", np.array(grid["roughness"]) > geometric.critical_roughness))
+    cause = np.full(grid.shape, "", dtype=object)
+    for name, mask in reversed(tests):
+        cause[mask] = name
+    return cause
+
+
+def score_world(grid, on_grid: dict, camera_seen: np.ndarray, geometric, margin: float = 0.2) -> dict:
+    """Both cell sets' scores plus the miss and false-lethal breakdowns (on the LIDAR cells)."""
+    margin_cells = int(round(margin / grid.resolution))
+    fused = np.array(grid["fused_cost"])
+    lidar = np.isfinite(np.array(grid["geometric_cost"]))
+    with np.errstate(invalid="ignore"):
+        map_lethal = lidar & (fused >= 1.0)
+    true_lethal = on_grid["lethal"]
+    near = _dilate(true_lethal, margin_cells)
+    scores = {"lidar": score_cells(map_lethal, true_lethal, near, lidar, margin_cells),
+              "lidar_camera": score_cells(map_lethal, true_lethal, near, lidar & camera_seen, margin_cells)}
+    missed = lidar & true_lethal & ~_dilate(map_lethal, margin_cells)
+    false = lidar & ~near & map_lethal
+    causes = map_causes(grid, geometric)
+    scores["misses"] = _count(on_grid["class_id"][missed],
+                              np.vectorize(_TRUTH_CAUSES.get)(on_grid["cause"][missed]) if missed.any() else np.array([]))
+    scores["false_lethal_causes"] = _count(on_grid["class_id"][false], causes[false])
+    return scores
+
+
+def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS, frames: int = 60,
+                    out_dir: Optional[str | Path] = None, cache_dir: str | Path = DEFAULT_CACHE,
+                    heldout: Sequence[int] = HELDOUT_SEEDS, robot: str = "warthog",
+                    plan: Optional[Callable] = None, progress: Optional[Callable[[str], None]] = None,
+                    segmenter_seeds: Optional[dict[str, Sequence[int]]] = None):
+    """Evaluate every segmenter on every world; returns ``WorldsResults`` (written to ``out_dir`` when given).
+
+    ``plan`` is the planning function (``evaluation_worlds_planning.python_planner`` by default; swap in
+    another planner with the same signature). ``heldout`` lists the seeds marked held-out in the tables.
+    ``segmenter_seeds`` restricts a segmenter to some of the seeds (e.g. ERFNet, which costs 5-30 s
+    per frame on a loaded 2-core machine, to the worlds whose masks are cached); the tables say how
+    many worlds each aggregate covers.
+    """
+    from hybridtrav.evaluation_worlds_planning import plan_world, python_planner
+    from hybridtrav.evaluation_worlds_report import WorldsResults
+    from hybridtrav.pipeline_parts import robot_preset
+
+    seeds = [int(s) for s in seeds]
+    if not seeds:
+        raise ValueError("evaluate_worlds needs at least one seed")
+    if len(set(seeds)) != len(seeds):
+        raise ValueError(f"seeds must be distinct, got {seeds}")
+    segmenters = list(segmenters)
+    for name in segmenters:
+        if name not in SEGMENTERS:
+            raise ValueError(f"segmenter must be one of {SEGMENTERS}, got {name!r}")
+    # camera visibility comes from the oracle's run: run it first
+    segmenters.sort(key=lambda s: (s != "oracle", s == "none"))
+    say = progress or (lambda message: log.info("%s", message))
+    rows: list[WorldRow] = []
+    started = time.perf_counter()
+    for seed in seeds:
+        t_world = time.perf_counter()
+        sequence = sequence_for(seed, frames, Path(cache_dir))
+        truth = truth_of_world(seed, robot)
+        camera_seen = None
+        for name in segmenters:
+            if segmenter_seeds and name in segmenter_seeds and seed not in segmenter_seeds[name]:
+                continue
+            t = time.perf_counter()
+            grid, pose, config = run_drive(sequence, name, robot)
+            geometric = robot_preset(config).geometric
+            on_grid = truth_on_grid(truth, grid)
+            if camera_seen is None and name != "none":
+                camera_seen = np.isfinite(np.array(grid["semantic_cost"]))
+            seen = camera_seen if camera_seen is not None else np.zeros(grid.shape, dtype=bool)
+            scores = score_world(grid, on_grid, seen, geometric)
+            planner = plan or python_planner(config)
+            plan_row = plan_world(grid, pose, on_grid, truth, config, planner)
+            rows.append(WorldRow(seed, name, seed in heldout, scores["lidar"], scores["lidar_camera"],
+                                 scores["misses"], scores["false_lethal_causes"], plan_row,
+                                 time.perf_counter() - t))
+            row = rows[-1]
+            say(f"world {seed} {name}: recall {row.lidar_camera.recall:.3f} (LIDAR cells {row.lidar.recall:.3f}), "
+                f"false lethal {row.lidar_camera.false_lethal:.4f} ({row.lidar.false_lethal:.4f}), "
+                f"plan {plan_row.get('status')}, {row.seconds:.0f} s")
+        say(f"world {seed} done in {time.perf_counter() - t_world:.0f} s")
+    results = WorldsResults(rows=rows, frames=frames, robot=robot, seconds=time.perf_counter() - started)
+    if out_dir is not None:
+        results.write(Path(out_dir))
+    return results
+
+
+def row_dict(row: WorldRow) -> dict:
+    """A JSON-ready dict of a row."""
+    return asdict(row)
