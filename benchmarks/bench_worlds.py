@@ -15,7 +15,7 @@ The full run writes the per-world tables to ``benchmarks/results/worlds.md`` and
 from __future__ import annotations
 
 import argparse
-import os
+import math
 import shutil
 import time
 from pathlib import Path
@@ -59,7 +59,7 @@ def rows_of(results) -> list[dict]:
                                             ("false_lethal_worst", "false lethal worst world", "<= 5 % (oracle)")):
                 value = c[key]
                 rows.append({"figure": f"{name}: {unit_label}, {label}",
-                             "value": None if value is None else round(100 * value, 2), "unit": "%",
+                             "value": math.nan if value is None else round(100 * value, 2), "unit": "%",
                              "target": target if cells == "lidar_camera" else ""})
         p = a["plan"]
         rows.append({"figure": f"{name}: plan success (worlds whose true map has a path)",
@@ -67,7 +67,7 @@ def rows_of(results) -> list[dict]:
         rows.append({"figure": f"{name}: planned points on true lethal cells", "value": p["points_on_true_lethal"],
                      "unit": "points", "target": "0"})
         rows.append({"figure": f"{name}: planned path cost / true-map optimum, mean",
-                     "value": None if p["cost_ratio_mean"] is None else round(p["cost_ratio_mean"], 3),
+                     "value": math.nan if p["cost_ratio_mean"] is None else round(p["cost_ratio_mean"], 3),
                      "unit": "x", "target": "<= 1.10 (oracle)"})
     return rows
 
@@ -78,6 +78,21 @@ def run(ctx) -> list[dict]:
         (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
         shutil.copyfile(Path("/tmp/hybridtrav_worlds/full/worlds.png"), PLOT)
     return rows_of(results)
+
+
+def record(rows: list[dict]) -> None:
+    """Write benchmarks/results/worlds.json as run.py does and rebuild RESULTS.md from all results."""
+    import datetime as dt
+    import importlib.util
+    import json
+
+    spec = importlib.util.spec_from_file_location("bench_run", HERE / "run.py")
+    harness = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(harness)
+    entry = {"name": "worlds", "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+             "machine": harness.machine_description(), "rows": rows}
+    (HERE / "results" / "worlds.json").write_text(json.dumps(entry, indent=1) + "\n")
+    harness.write_results_md(HERE / "RESULTS.md")
 
 
 def main() -> None:
@@ -104,6 +119,7 @@ def main() -> None:
     if args.write_docs:
         (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
         results.plot(PLOT)
+        record(rows_of(results))
     print(results.markdown())
     print(results.breakdown_markdown())
     print(f"total {time.perf_counter() - start:.0f} s")

@@ -90,3 +90,23 @@ def test_quick_mode_tables_are_consistent(tmp_path):
     stamp = marker.stat().st_mtime
     evaluate_worlds((11,), ("none",), frames=10, cache_dir=tmp_path / "cache")
     assert marker.stat().st_mtime == stamp
+
+
+def test_masks_are_cached_per_image(tmp_path):
+    from hybridtrav.evaluation_worlds import CachingSegmenter, cached_masks
+
+    class Counting:
+        calls = 0
+
+        def segment(self, image, output_size=None):
+            Counting.calls += 1
+            return np.full((output_size[1], output_size[0]), image[0, 0, 0], np.uint8)
+
+    seg = CachingSegmenter(Counting(), tmp_path / "masks_x")
+    a = np.zeros((20, 30, 3), np.uint8)
+    b = np.full((20, 30, 3), 3, np.uint8)
+    first = seg.segment(a, output_size=(16, 10))
+    again = seg.segment(a, output_size=(16, 10))
+    other = seg.segment(b, output_size=(16, 10))
+    assert Counting.calls == 2 and np.array_equal(first, again) and other[0, 0] == 3 and first.shape == (10, 16)
+    assert cached_masks(tmp_path) == 2

@@ -47,7 +47,8 @@ def test_lethal_cells_match_the_truth(drive, drive_result):
     _, summary = drive_result
     assert summary.frames == 30
     score = score_lethal(summary.last.grid, GroundTruth.load(drive / "ground_truth.npz"))
-    assert score.obstacle_cells > 100 and score.free_cells > 5000  # the scene has both
+    # the scene has both (90 obstacle cells under the definition of lethal of docs/lethal.md)
+    assert score.obstacle_cells > 50 and score.free_cells > 5000
     assert score.coverage >= 0.95
     assert score.false_lethal <= 0.05
 
