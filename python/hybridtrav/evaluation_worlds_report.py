@@ -172,8 +172,8 @@ class WorldsResults:
         axes[1].set_xticks(x, [f"{s}{'*' if s in held else ''}" for s in seeds])
         axes[1].set_xlabel(f"world seed (* held out), {self.frames} frames each")
         axes[0].legend(fontsize=7, ncol=2, loc="lower left")
-        axes[0].set_title(f"Multi-world evaluation, robot {self.robot}: bars = cells seen by LIDAR and camera, "
-                          "triangles = cells seen by the LIDAR", fontsize=9)
+        axes[0].set_title(f"Multi-world evaluation, robot {self.robot}\nbars: cells seen by LIDAR and camera; "
+                          "triangles: cells seen by the LIDAR", fontsize=9)
         fig.tight_layout()
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
