@@ -103,6 +103,8 @@ def main() -> None:
     parser.add_argument("--out", type=Path, help="output folder (worlds.json, worlds.md, worlds.png)")
     parser.add_argument("--erfnet-cached", action="store_true",
                         help="run ERFNet only on the worlds whose masks are all cached (it costs seconds per frame)")
+    parser.add_argument("--merge-into", type=Path,
+                        help="a worlds.json of an earlier run: its rows are kept, this run's are added or replace them")
     parser.add_argument("--write-docs", action="store_true",
                         help="also write benchmarks/results/worlds.md and the plot in docs/images/")
     args = parser.parse_args()
@@ -116,6 +118,11 @@ def main() -> None:
         erfnet = cached_erfnet_seeds(seeds or INVESTIGATION_SEEDS + HELDOUT_SEEDS, 10 if args.quick else 60)
         print(f"ERFNet on the worlds with cached masks: {erfnet}")
     results = evaluate(args.quick, seeds, args.out, segmenters, erfnet)
+    if args.merge_into:
+        from hybridtrav.evaluation_worlds_report import WorldsResults
+
+        results = WorldsResults.from_json(args.merge_into).merged(results)
+        results.write(args.merge_into.parent / "merged")
     if args.write_docs:
         (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
         results.plot(PLOT)

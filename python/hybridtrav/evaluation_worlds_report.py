@@ -35,6 +35,29 @@ class WorldsResults:
     seconds: float = 0.0
     extra: dict = field(default_factory=dict)
 
+    @classmethod
+    def from_json(cls, path: Path) -> "WorldsResults":
+        """Read back a ``worlds.json`` (to redraw tables and plots, or to merge runs)."""
+        from hybridtrav.evaluation_worlds import CellScore, WorldRow
+
+        data = json.loads(Path(path).read_text())
+        rows = [WorldRow(**{**r, "lidar": CellScore(**r["lidar"]), "lidar_camera": CellScore(**r["lidar_camera"])})
+                for r in data["rows"]]
+        s = data["summary"]
+        return cls(rows=rows, frames=s["frames"], robot=s["robot"], seconds=s["seconds"])
+
+    def merged(self, other: "WorldsResults") -> "WorldsResults":
+        """Rows of both runs (``other``'s win for the same seed and segmenter), in seed order."""
+        if (other.frames, other.robot) != (self.frames, self.robot):
+            raise ValueError("only runs with the same frames and robot can be merged")
+        keyed = {(r.seed, r.segmenter): r for r in self.rows}
+        keyed.update({(r.seed, r.segmenter): r for r in other.rows})
+        order = list(dict.fromkeys([r.seed for r in self.rows] + [r.seed for r in other.rows]))
+        segs = list(dict.fromkeys([r.segmenter for r in self.rows] + [r.segmenter for r in other.rows]))
+        rows = [keyed[(s, g)] for s in order for g in segs if (s, g) in keyed]
+        return WorldsResults(rows=rows, frames=self.frames, robot=self.robot, seconds=self.seconds + other.seconds,
+                             extra={**self.extra, **other.extra})
+
     @property
     def segmenters(self) -> list[str]:
         return list(dict.fromkeys(r.segmenter for r in self.rows))
