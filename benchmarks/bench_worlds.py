@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import argparse
 import math
-import shutil
+import sys
 import time
 from pathlib import Path
 
@@ -76,7 +76,7 @@ def run(ctx) -> list[dict]:
     results = evaluate(ctx.quick)
     if not ctx.quick:
         (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
-        shutil.copyfile(Path("/tmp/hybridtrav_worlds/full/worlds.png"), PLOT)
+        results.plot(PLOT)
     return rows_of(results)
 
 
@@ -88,11 +88,19 @@ def record(rows: list[dict]) -> None:
 
     spec = importlib.util.spec_from_file_location("bench_run", HERE / "run.py")
     harness = importlib.util.module_from_spec(spec)
+    sys.modules["bench_run"] = harness  # its dataclass looks its module up
     spec.loader.exec_module(harness)
     entry = {"name": "worlds", "date": dt.datetime.now(dt.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
              "machine": harness.machine_description(), "rows": rows}
     (HERE / "results" / "worlds.json").write_text(json.dumps(entry, indent=1) + "\n")
     harness.write_results_md(HERE / "RESULTS.md")
+
+
+def write_docs(results) -> None:
+    """benchmarks/results/worlds.md (tables), the plot in docs/images/, worlds.json and RESULTS.md."""
+    (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
+    results.plot(PLOT)
+    record(rows_of(results))
 
 
 def main() -> None:
@@ -107,7 +115,13 @@ def main() -> None:
                         help="a worlds.json of an earlier run: its rows are kept, this run's are added or replace them")
     parser.add_argument("--write-docs", action="store_true",
                         help="also write benchmarks/results/worlds.md and the plot in docs/images/")
+    parser.add_argument("--render", type=Path, help="evaluate nothing: write the docs from this worlds.json")
     args = parser.parse_args()
+    if args.render:
+        from hybridtrav.evaluation_worlds_report import WorldsResults
+
+        write_docs(WorldsResults.from_json(args.render))
+        return
     seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else None
     segmenters = args.segmenters.split(",") if args.segmenters else None
     start = time.perf_counter()
@@ -124,9 +138,7 @@ def main() -> None:
         results = WorldsResults.from_json(args.merge_into).merged(results)
         results.write(args.merge_into.parent / "merged")
     if args.write_docs:
-        (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
-        results.plot(PLOT)
-        record(rows_of(results))
+        write_docs(results)
     print(results.markdown())
     print(results.breakdown_markdown())
     print(f"total {time.perf_counter() - start:.0f} s")
