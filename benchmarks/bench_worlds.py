@@ -44,11 +44,11 @@ def cached_erfnet_seeds(seeds, frames: int) -> list[int]:
     return [s for s in seeds if cached_masks(DEFAULT_CACHE / f"seed{s:03d}_f{frames}") >= frames]
 
 
-def rows_of(results) -> list[dict]:
+def rows_of(results, time_note: str = "") -> list[dict]:
     rows = [{"figure": f"evaluation of {len(results.seeds)} worlds x {results.frames} frames, "
                        f"{len(results.segmenters)} segmenters, wall time", "value": round(results.seconds, 1),
-             "unit": "s", "note": "nice -n 10, shared 2-core machine; simulation of uncached worlds and ERFNet "
-                                  "masks (cached per image after the first run) included"}]
+             "unit": "s", "note": time_note or "nice -n 10, shared 2-core machine; simulation of uncached worlds "
+                                               "and ERFNet masks (cached per image after the first run) included"}]
     for name in results.segmenters:
         a = results.aggregate(name)
         for cells, label in (("lidar_camera", "LIDAR+camera cells"), ("lidar", "LIDAR cells")):
@@ -96,11 +96,11 @@ def record(rows: list[dict]) -> None:
     harness.write_results_md(HERE / "RESULTS.md")
 
 
-def write_docs(results) -> None:
+def write_docs(results, time_note: str = "") -> None:
     """benchmarks/results/worlds.md (tables), the plot in docs/images/, worlds.json and RESULTS.md."""
     (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
     results.plot(PLOT)
-    record(rows_of(results))
+    record(rows_of(results, time_note))
 
 
 def main() -> None:
@@ -116,11 +116,12 @@ def main() -> None:
     parser.add_argument("--write-docs", action="store_true",
                         help="also write benchmarks/results/worlds.md and the plot in docs/images/")
     parser.add_argument("--render", type=Path, help="evaluate nothing: write the docs from this worlds.json")
+    parser.add_argument("--time-note", default="", help="note for the wall-time figure (e.g. for merged runs)")
     args = parser.parse_args()
     if args.render:
         from hybridtrav.evaluation_worlds_report import WorldsResults
 
-        write_docs(WorldsResults.from_json(args.render))
+        write_docs(WorldsResults.from_json(args.render), args.time_note)
         return
     seeds = [int(s) for s in args.seeds.split(",")] if args.seeds else None
     segmenters = args.segmenters.split(",") if args.segmenters else None
@@ -138,7 +139,7 @@ def main() -> None:
         results = WorldsResults.from_json(args.merge_into).merged(results)
         results.write(args.merge_into.parent / "merged")
     if args.write_docs:
-        write_docs(results)
+        write_docs(results, args.time_note)
     print(results.markdown())
     print(results.breakdown_markdown())
     print(f"total {time.perf_counter() - start:.0f} s")
