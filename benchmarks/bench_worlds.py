@@ -1,6 +1,6 @@
 """Multi-world evaluation as a benchmark: the pipeline on 10 simulated worlds, three segmenters.
 
-Figures (``hybridtrav.evaluation_worlds``; definitions in docs/lethal.md and the module docstring):
+Figures (``hybridtrav.evaluation.worlds``; definitions in docs/lethal.md and the module docstring):
 per segmenter, the mean and worst true-obstacle recall and false lethal share on the cells seen by
 LIDAR and camera and on the cells seen by the LIDAR, plan success, path points on true lethal cells
 and the planned path's cost over the true-map optimum; and the wall time of the whole evaluation
@@ -25,7 +25,7 @@ PLOT = HERE.parent / "docs" / "images" / "worlds_recall_false_lethal.png"
 
 
 def evaluate(quick: bool, seeds=None, out_dir: Path | None = None, segmenters=None, erfnet_seeds=None):
-    from hybridtrav.evaluation_worlds import HELDOUT_SEEDS, INVESTIGATION_SEEDS, QUICK_SEEDS, evaluate_worlds
+    from hybridtrav.evaluation.worlds import HELDOUT_SEEDS, INVESTIGATION_SEEDS, QUICK_SEEDS, evaluate_worlds
 
     if seeds is None:
         seeds = QUICK_SEEDS if quick else INVESTIGATION_SEEDS + HELDOUT_SEEDS
@@ -39,7 +39,7 @@ def evaluate(quick: bool, seeds=None, out_dir: Path | None = None, segmenters=No
 
 def cached_erfnet_seeds(seeds, frames: int) -> list[int]:
     """The seeds whose drive has every ERFNet mask cached (``--erfnet-cached``)."""
-    from hybridtrav.evaluation_worlds import DEFAULT_CACHE, cached_masks
+    from hybridtrav.evaluation.worlds import DEFAULT_CACHE, cached_masks
 
     return [s for s in seeds if cached_masks(DEFAULT_CACHE / f"seed{s:03d}_f{frames}") >= frames]
 
@@ -119,7 +119,7 @@ def main() -> None:
     parser.add_argument("--time-note", default="", help="note for the wall-time figure (e.g. for merged runs)")
     args = parser.parse_args()
     if args.render:
-        from hybridtrav.evaluation_worlds_report import WorldsResults
+        from hybridtrav.evaluation.worlds_report import WorldsResults
 
         write_docs(WorldsResults.from_json(args.render), args.time_note)
         return
@@ -128,13 +128,13 @@ def main() -> None:
     start = time.perf_counter()
     erfnet = None
     if args.erfnet_cached:
-        from hybridtrav.evaluation_worlds import HELDOUT_SEEDS, INVESTIGATION_SEEDS
+        from hybridtrav.evaluation.worlds import HELDOUT_SEEDS, INVESTIGATION_SEEDS
 
         erfnet = cached_erfnet_seeds(seeds or INVESTIGATION_SEEDS + HELDOUT_SEEDS, 10 if args.quick else 60)
         print(f"ERFNet on the worlds with cached masks: {erfnet}")
     results = evaluate(args.quick, seeds, args.out, segmenters, erfnet)
     if args.merge_into:
-        from hybridtrav.evaluation_worlds_report import WorldsResults
+        from hybridtrav.evaluation.worlds_report import WorldsResults
 
         results = WorldsResults.from_json(args.merge_into).merged(results)
         results.write(args.merge_into.parent / "merged")

@@ -1,4 +1,4 @@
-"""Tables, aggregates and the plot of the multi-world evaluation (``evaluation_worlds.py``)."""
+"""Tables, aggregates and the plot of the multi-world evaluation (``evaluation/worlds.py``)."""
 
 from __future__ import annotations
 
@@ -38,7 +38,7 @@ class WorldsResults:
     @classmethod
     def from_json(cls, path: Path) -> "WorldsResults":
         """Read back a ``worlds.json`` (to redraw tables and plots, or to merge runs)."""
-        from hybridtrav.evaluation_worlds import CellScore, WorldRow
+        from hybridtrav.evaluation.worlds import CellScore, WorldRow
 
         data = json.loads(Path(path).read_text())
         rows = [WorldRow(**{**r, "lidar": CellScore(**r["lidar"]), "lidar_camera": CellScore(**r["lidar_camera"])})

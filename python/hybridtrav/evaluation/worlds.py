@@ -17,7 +17,7 @@ Scores on the last frame's map (all on the same cells for every segmenter of a w
 * **misses** by ``true class/truth cause`` (cause: ``class`` = lethal by its class, ``step``,
   ``slope``) and **false lethal** by ``true class/map cause`` (``semantic``, ``step``, ``slope``,
   ``roughness``), counted on the LIDAR cells;
-* **planning** (``evaluation_worlds_planning.py``): from the robot to a goal 15 m ahead chosen on the
+* **planning** (``evaluation/worlds_planning.py``): from the robot to a goal 15 m ahead chosen on the
   true cost map among cells the LIDAR has seen; success, path points on true lethal cells, and the
   planned path's cost on the true map over the optimal true-map path's cost.
 """
@@ -32,7 +32,7 @@ from typing import Callable, Optional, Sequence
 
 import numpy as np
 
-from hybridtrav.evaluation_worlds_drives import (  # noqa: F401  (re-exported)
+from hybridtrav.evaluation.worlds_drives import (  # noqa: F401  (re-exported)
     DEFAULT_CACHE, SEGMENTERS, CachingSegmenter, cached_masks, run_drive, segmenter_for, sequence_for,
     truth_of_world)
 
@@ -74,7 +74,7 @@ class WorldRow:
 def truth_on_grid(truth, grid) -> dict[str, np.ndarray]:
     """The truth rasters at the map's cell centres (nearest node): lethal, near-lethal band inputs, cost,
     class id and cause (0 free, 1 class, 2 step, 3 slope)."""
-    from hybridtrav.evaluation import cell_centres
+    from hybridtrav.evaluation.scoring import cell_centres
 
     x, y = cell_centres(grid)
     rows, cols = truth.cost.shape
@@ -88,7 +88,7 @@ def truth_on_grid(truth, grid) -> dict[str, np.ndarray]:
 
 
 def _dilate(mask: np.ndarray, cells: int) -> np.ndarray:
-    from hybridtrav.evaluation import _dilate as dilate
+    from hybridtrav.evaluation.scoring import _dilate as dilate
 
     return dilate(mask, cells)
 
@@ -109,7 +109,7 @@ _TRUTH_CAUSES = {1: "class", 2: "step", 3: "slope"}
 
 
 def _class_name(raw_id: int) -> str:
-    from hybridtrav.ontology import by_raw_id
+    from hybridtrav.semantics.ontology import by_raw_id
 
     try:
         return by_raw_id(int(raw_id)).name
@@ -165,15 +165,14 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
                     segmenter_seeds: Optional[dict[str, Sequence[int]]] = None):
     """Evaluate every segmenter on every world; returns ``WorldsResults`` (written to ``out_dir`` when given).
 
-    ``plan`` is the planning function (``evaluation_worlds_planning.python_planner`` by default; swap in
+    ``plan`` is the planning function (``worlds_planning.python_planner`` by default; swap in
     another planner with the same signature). ``heldout`` lists the seeds marked held-out in the tables.
     ``segmenter_seeds`` restricts a segmenter to some of the seeds (e.g. ERFNet, which costs 5-30 s
     per frame on a loaded 2-core machine, to the worlds whose masks are cached); the tables say how
     many worlds each aggregate covers.
     """
-    from hybridtrav.evaluation_worlds_planning import plan_world, python_planner
-    from hybridtrav.evaluation_worlds_report import WorldsResults
-    from hybridtrav.pipeline_parts import robot_preset
+    from hybridtrav.evaluation.worlds_planning import plan_world, python_planner
+    from hybridtrav.evaluation.worlds_report import WorldsResults
 
     seeds = [int(s) for s in seeds]
     if not seeds:
@@ -199,7 +198,7 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
                 continue
             t = time.perf_counter()
             grid, pose, config = run_drive(sequence, name, robot)
-            geometric = robot_preset(config).geometric
+            geometric = config.robot_preset().geometric
             on_grid = truth_on_grid(truth, grid)
             if camera_seen is None and name != "none":
                 camera_seen = np.isfinite(np.array(grid["semantic_cost"]))

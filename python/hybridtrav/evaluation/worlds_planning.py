@@ -3,7 +3,7 @@ every segmenter, and the planned path judged on the *true* cost map.
 
 * start: the robot's cell at the last frame; goal: the cell nearest to ``goal_distance`` ahead of the
   robot that is reachable on the true cost map, seen by the LIDAR (so a map-based planner can know
-  it), and whose exact footprint is free on the true map (``planning_goal.goal_ahead``);
+  it), and whose exact footprint is free on the true map (``planning.goal.goal_ahead``);
 * ``true_path``: whether the planner finds a path on the true cost map between them; its cost is
   the optimum the planned path is compared with;
 * the planned path (on ``fused_cost``) is re-costed on the true map with the planner's own step cost
@@ -28,9 +28,9 @@ PlanFunction = Callable[..., tuple]
 
 def python_planner(config) -> PlanFunction:
     """Today's planner: disc A* on the layer, then the exact footprint re-check of every pose."""
-    from hybridtrav.pipeline_parts import make_footprint_checker
-    from hybridtrav.planning import PlannerConfig, footprint_costs
-    from hybridtrav.planning_goal import plan_on_grid
+    from hybridtrav.pipeline.build import make_footprint_checker
+    from hybridtrav.planning.planner import PlannerConfig, footprint_costs
+    from hybridtrav.planning.goal import plan_on_grid
 
     settings = PlannerConfig(**config.planner.model_dump())
     checker = make_footprint_checker(config)
@@ -71,9 +71,9 @@ def true_cost_of_path(cells: np.ndarray, resolution: float, mean_true: np.ndarra
 def plan_world(grid, T_map_lidar: np.ndarray, on_grid: dict, truth, config, plan: PlanFunction,
                goal_distance: float = GOAL_DISTANCE_M) -> dict:
     """Plan on the map and on the truth between the same start and goal; the figures of the docstring."""
-    from hybridtrav.outputs import robot_pose_2d
-    from hybridtrav.planning import PlannerConfig, footprint_costs
-    from hybridtrav.planning_goal import footprint_predicate, goal_ahead
+    from hybridtrav.pipeline.outputs import robot_pose_2d
+    from hybridtrav.planning.planner import PlannerConfig, footprint_costs
+    from hybridtrav.planning.goal import footprint_predicate, goal_ahead
 
     settings = getattr(plan, "settings", None) or PlannerConfig(**config.planner.model_dump())
     true_cost = on_grid["cost"].astype(np.float32)

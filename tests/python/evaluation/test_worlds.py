@@ -7,8 +7,8 @@ import math
 
 import numpy as np
 import pytest
-from hybridtrav.evaluation_worlds import evaluate_worlds, score_cells, sequence_for
-from hybridtrav.evaluation_worlds_planning import true_cost_of_path
+from hybridtrav.evaluation.worlds import evaluate_worlds, score_cells, sequence_for
+from hybridtrav.evaluation.worlds_planning import true_cost_of_path
 
 
 def test_score_cells_by_hand():
@@ -93,12 +93,12 @@ def test_quick_mode_tables_are_consistent(tmp_path):
 
 
 def test_masks_are_cached_per_image(tmp_path):
-    from hybridtrav.evaluation_worlds import CachingSegmenter, cached_masks
+    from hybridtrav.evaluation.worlds import CachingSegmenter, cached_masks
 
     class Counting:
         calls = 0
 
-        def segment(self, image, output_size=None):
+        def segment(self, image, output_size=None, *, labels=None):
             Counting.calls += 1
             return np.full((output_size[1], output_size[0]), image[0, 0, 0], np.uint8)
 

@@ -1,5 +1,5 @@
 """Drives for the multi-world evaluation: simulated once per seed and cached on disk, replayed through
-the pipeline per segmenter, with the ERFNet masks cached per image (see ``evaluation_worlds.py``)."""
+the pipeline per segmenter, with the ERFNet masks cached per image (see ``evaluation/worlds.py``)."""
 
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ class CachingSegmenter:
         self.inner, self.folder = inner, Path(folder)
         self.folder.mkdir(parents=True, exist_ok=True)
 
-    def segment(self, image: np.ndarray, output_size=None) -> np.ndarray:
+    def segment(self, image: np.ndarray, output_size=None, *, labels=None) -> np.ndarray:
         import hashlib
 
         import cv2
@@ -57,7 +57,7 @@ class CachingSegmenter:
             mask = cv2.imread(str(path), cv2.IMREAD_UNCHANGED)
             if mask is not None:
                 return mask
-        mask = self.inner.segment(image, output_size=output_size)
+        mask = self.inner.segment(image, output_size=output_size, labels=labels)
         partial = path.with_suffix(".part.png")
         cv2.imwrite(str(partial), mask)
         partial.replace(path)
@@ -68,11 +68,11 @@ def segmenter_for(config, sequence: Path):
     """The configured segmenter; the TorchScript one behind a mask cache in the sequence folder."""
     import hashlib
 
-    from hybridtrav.pipeline_parts import demo_model_path, make_segmenter
+    from hybridtrav.pipeline.build import demo_model_path, make_segmenter
 
     inner = make_segmenter(config)
-    if inner is None:
-        return None
+    if config.segmentation.kind != "torchscript":
+        return inner  # the oracle and geometry-only segmenters cost nothing to rerun
     model = Path(config.segmentation.model) if config.segmentation.model else demo_model_path()
     digest = hashlib.sha1(model.read_bytes()).hexdigest()[:12]
     return CachingSegmenter(inner, Path(sequence) / f"masks_{model.stem}_{digest}")
@@ -87,8 +87,8 @@ def run_drive(sequence: Path, segmenter: str, robot: str = "warthog"):
     """Replay ``sequence`` through the pipeline with ``segmenter``; (last map, T_map_lidar, config)."""
     from hybridtrav.datasets.sources import open_source
     from hybridtrav.pipeline import Pipeline
-    from hybridtrav.pipeline_config import load_pipeline_config
-    from hybridtrav.runner import run_frames
+    from hybridtrav.config.settings import load_pipeline_config
+    from hybridtrav.pipeline.runner import run_frames
 
     if segmenter not in SEGMENTERS:
         raise ValueError(f"segmenter must be one of {SEGMENTERS}, got {segmenter!r}")
