@@ -63,6 +63,7 @@ void bind_settings(py::module_& m) {
     HYBRIDTRAV_FIELD(goal_tolerance_xy);
     HYBRIDTRAV_FIELD(goal_tolerance_yaw);
     HYBRIDTRAV_FIELD(grid_heuristic);
+    HYBRIDTRAV_FIELD(heuristic_weight);
 #undef HYBRIDTRAV_FIELD
     cls.def_property("unknown_policy", [](const LatticePlannerSettings& s) { return policy_name(s.unknown_policy); },
                      [](LatticePlannerSettings& s, const std::string& name) {

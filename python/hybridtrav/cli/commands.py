@@ -94,7 +94,7 @@ def _report(summary, path, out: Path) -> None:
                f"({summary.frames / max(summary.wall_time, 1e-9):.1f} frames/s)")
     typer.echo("mean per frame: " + ", ".join(f"{k} {1000 * v:.1f} ms" for k, v in summary.stage_times.items()))
     if path is not None:
-        typer.echo(f"planned path: {path.length:.1f} m, cost {path.cost:.1f}")
+        typer.echo(path.summary())
     typer.echo(f"outputs in {out.resolve()}:")
     for name, written in summary.written.items():
         typer.echo(f"  {name}: {_shown(written)}")
@@ -156,21 +156,25 @@ def dump_config_command(
 
 def plan_command(
     layers: Path = typer.Argument(..., help="A layers.npz written by `run` or `demo`."),
-    start: str = typer.Option(..., help="Start position 'x,y' (or 'x y') in metres, map frame: --start=-14,2.7."),
+    start: str = typer.Option(..., help="Start 'x,y' or 'x,y,yaw' (metres, radians; map frame): --start=-14,2.7."),
     goal: str = typer.Option(..., help="Goal position 'x,y' (or 'x y') in metres."),
     out: Path = typer.Option(Path("out/plan.png"), help="Picture of the cost map with the path."),
     layer: str = typer.Option(FUSED_COST, help="Cost layer to plan on."),
     config: Optional[Path] = typer.Option(None, help="Pipeline YAML (planner and robot settings)."),
 ) -> None:
-    """Plan a terrain-aware A* path on a saved cost map and draw it."""
+    """Plan a path with the robot's oriented footprint (state lattice) on a saved cost map and draw it.
+
+    Without a yaw in --start the robot faces the goal. Exit status 1 when no path exists (the line
+    says why: start or goal blocked and by what, goal enclosed, search budget exhausted).
+    """
     from hybridtrav.config.settings import load_pipeline_config
     from hybridtrav.io.figures import render_frame
-    from hybridtrav.pipeline.build import make_footprint_checker
     from hybridtrav.pipeline.outputs import cost_view
-    from hybridtrav.planning.goal import plan_on_grid
+    from hybridtrav.planning.planner import plan_on_grid
 
     try:
-        (sx, sy), (gx, gy) = parse_point("--start", start), parse_point("--goal", goal)
+        start_pose, (gx, gy) = _parse_start(start), parse_point("--goal", goal)
+        sx, sy = start_pose[:2]
         grid = load_layers(layers)
         if layer not in grid.layers:
             raise UsageError(f"--layer {layer!r}: {layers} has no such layer; it has {sorted(grid.layers)}")
@@ -179,13 +183,35 @@ def plan_command(
                 (cx, cy), (lx, ly) = grid.center, grid.length
                 raise UsageError(f"{flag} {x:g},{y:g} is outside the map of {layers}: x in "
                                  f"[{cx - lx / 2:g}, {cx + lx / 2:g}], y in [{cy - ly / 2:g}, {cy + ly / 2:g}]")
+        if len(start_pose) == 2:
+            import math
+
+            start_pose = (sx, sy, math.atan2(gy - sy, gx - sx) if (gx, gy) != (sx, sy) else 0.0)
         settings = load_pipeline_config(config)
-        path = plan_on_grid(grid, (sx, sy), grid.index_of(gx, gy), settings.planner,
-                            make_footprint_checker(settings), layer=layer)
+        outcome = plan_on_grid(grid, layer, start_pose, (gx, gy), settings.planner)
     except BAD_INPUT as error:
         _fail(message_of(error))
-    if path is None:
-        _fail(f"no drivable path from ({sx:g}, {sy:g}) to ({gx:g}, {gy:g}) on layer {layer}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    render_frame(out, cost_view(grid, layer), path_xy=path.positions, goal_xy=(gx, gy), title="planned path")
-    typer.echo(f"path: {len(path.cells)} cells, {path.length:.1f} m, cost {path.cost:.1f}; picture {out}")
+    title = f"planned path ({outcome.length:.1f} m)" if outcome.ok else f"no path: {outcome.status.replace('_', ' ')}"
+    render_frame(out, cost_view(grid, layer), robot_pose=start_pose, path_xy=outcome.positions if outcome.ok else None,
+                 goal_xy=(gx, gy), title=title)
+    if not outcome.ok:
+        _fail(f"no drivable path from ({sx:g}, {sy:g}) to ({gx:g}, {gy:g}) on layer {layer}: {outcome.message}"
+              f"; picture {out}", code=1)
+    typer.echo(f"path: {len(outcome.poses)} poses, {outcome.length:.1f} m, cost {outcome.cost:.1f}; picture {out}")
+
+
+def _parse_start(text: str) -> tuple[float, ...]:
+    """'x,y' or 'x,y,yaw' (commas or spaces); UsageError naming --start otherwise."""
+    parts = text.replace(",", " ").split()
+    if len(parts) == 3:
+        try:
+            values = tuple(float(p) for p in parts)
+        except ValueError:
+            raise UsageError(f"--start {text!r}: expected 'x,y' or 'x,y,yaw' in numbers") from None
+        import math
+
+        if not all(math.isfinite(v) for v in values):
+            raise UsageError(f"--start {text!r}: the numbers must be finite")
+        return values
+    return parse_point("--start", text)

@@ -3,8 +3,8 @@
 Every section is the configured module's own model: ``mapper`` an ElevationMapperConfig (on top of
 ``config/mapper.yaml``), ``geometry`` a GeometricTraversabilityConfig (on top of the robot preset
 named by ``robot``), ``projection`` a SemanticProjectorConfig (on top of
-``config/projection/default.yaml``), ``planner`` the PlannerConfig (its footprint radius from the
-robot preset unless set). Unknown keys are refused everywhere, so ``dump-config`` prints every
+``config/projection/default.yaml``), ``planner`` the PlannerConfig (its footprint, turning radius and
+in-place turning from the robot preset unless set). Unknown keys are refused everywhere, so ``dump-config`` prints every
 setting and loading that dump back gives the same configuration. Load order: the shipped
 ``config/pipeline/default.yaml``, the user's file, explicit overrides, then
 ``HYBRIDTRAV_<SECTION>__<FIELD>`` environment variables (``HYBRIDTRAV_FUSION__ALPHA=0.7``).
@@ -26,7 +26,7 @@ from hybridtrav.geometry.robots import RobotPreset, load_robot_preset
 from hybridtrav.geometry.traversability import GeometricTraversabilityConfig
 from hybridtrav.layers import ELEVATION, FUSED_COST, GEOMETRIC_COST, SEMANTIC_COST
 from hybridtrav.mapping.elevation_mapper import ElevationMapperConfig
-from hybridtrav.planning.planner import PlannerConfig, planning_radius
+from hybridtrav.planning.planner import PlannerConfig, robot_planner_fields
 from hybridtrav.semantics.projector import SemanticProjectorConfig
 
 
@@ -119,9 +119,10 @@ class PipelineConfig(_Section):
 
     @model_validator(mode="after")
     def _planner_footprint(self) -> "PipelineConfig":
-        if self.planner.footprint_radius is None:
-            radius = planning_radius(self.robot_preset().footprint)
-            self.planner = self.planner.model_copy(update={"footprint_radius": radius})
+        missing = self.planner.missing_robot_fields()
+        if missing:
+            from_robot = robot_planner_fields(self.robot_preset())
+            self.planner = self.planner.model_copy(update={name: from_robot[name] for name in missing})
         return self
 
     def robot_preset(self) -> RobotPreset:

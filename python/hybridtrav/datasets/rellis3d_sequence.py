@@ -132,6 +132,7 @@ class Rellis3DSequence:
         self._poses = self._read_poses()
         self._stamps = self._read_stamps()
         self._covariances = self._read_covariances()
+        self.T_body_lidar = self._read_body_lidar()
 
     # --- the index ---------------------------------------------------------------------------
     def _sub(self, name: str) -> Path:
@@ -186,13 +187,11 @@ class Rellis3DSequence:
 
     def _read_covariances(self) -> Optional[np.ndarray]:
         path = self.folder / "odometry.txt"
-        meta = self.folder / "sim_meta.yaml"
         if not path.is_file():
             return None
         rows = _read_matrix_rows(path, 1 + 6 + 36, "stamp, x y z roll pitch yaw, 36 covariance values")
-        T_body_lidar = np.eye(4)
-        if meta.is_file():
-            T_body_lidar = np.asarray(yaml.safe_load(meta.read_text()).get("T_body_lidar", np.eye(4)), dtype=float)
+        T_body_lidar = self._read_body_lidar()
+        T_body_lidar = np.eye(4) if T_body_lidar is None else T_body_lidar
         from hybridtrav.io.ros_geometry import propagate_pose_covariance
 
         covariances = []
@@ -202,6 +201,15 @@ class Rellis3DSequence:
             T_map_body[:3, 3] = row[1:4]
             covariances.append(propagate_pose_covariance(row[7:].reshape(6, 6), T_map_body, T_body_lidar))
         return np.array(covariances)
+
+    def _read_body_lidar(self) -> Optional[np.ndarray]:
+        """The simulator's ``T_body_lidar`` (sim_meta.yaml); None for RELLIS-3D itself, which has no body
+        frame (the robot's heading then comes from the camera, planning/heading.py)."""
+        meta = self.folder / "sim_meta.yaml"
+        if not meta.is_file():
+            return None
+        value = (yaml.safe_load(meta.read_text()) or {}).get("T_body_lidar")
+        return None if value is None else np.asarray(value, dtype=float)
 
     # --- access ------------------------------------------------------------------------------
     def __len__(self) -> int:
@@ -230,4 +238,5 @@ class Rellis3DSequence:
         pose = self._poses[entry.index] if self._poses is not None else np.eye(4)
         covariance = self._covariances[entry.index] if self._covariances is not None else None
         return Frame(T_map_lidar=pose, stamp=float(self._stamps[entry.index]), points=points, image=image,
-                     pose_covariance=covariance, camera=camera, labels=labels, index=entry.index)
+                     pose_covariance=covariance, camera=camera, labels=labels, index=entry.index,
+                     T_body_lidar=self.T_body_lidar)

@@ -111,14 +111,18 @@ def path_crosses_lethal(path_xy: np.ndarray, truth: GroundTruth) -> int:
 
 
 def run_report(summary, path, goal, truth: GroundTruth) -> tuple[dict, LethalScore, int | None]:
-    """The demo's ``evaluation.json`` of a run (RunSummary, PlannedPath or None, goal) against the truth,
-    with the score and the path's points on true lethal cells."""
+    """The demo's ``evaluation.json`` of a run (RunSummary, PlanOutcome or None, goal) against the truth,
+    with the score and the path's points on true lethal cells (None without a path). ``plan_status``
+    and ``plan_message`` say why when there is no path."""
     score = score_lethal(summary.last.grid, truth)
-    crossings = path_crosses_lethal(path.positions, truth) if path is not None else None
+    planned = path is not None and path.ok
+    crossings = path_crosses_lethal(path.positions, truth) if planned else None
     report = {"frames": summary.frames, "frames_per_second": summary.frames / summary.wall_time,
               "stage_ms": {k: 1000 * v for k, v in summary.stage_times.items()},
               "lethal_coverage": score.coverage, "false_lethal": score.false_lethal,
               "observed_cells": score.observed, "obstacle_cells": score.obstacle_cells,
-              "path_length_m": path.length if path is not None else None,
-              "path_points_on_true_lethal": crossings, "goal": goal}
+              "path_length_m": path.length if planned else None,
+              "plan_status": path.status if path is not None else "not_planned",
+              "plan_message": path.message if path is not None else "no frame was processed",
+              "path_points_on_true_lethal": crossings, "goal": list(goal) if goal is not None else None}
     return report, score, crossings

@@ -1,4 +1,5 @@
-"""Robot presets: everything robot-specific the geometry needs (footprint, critical values, Bellone, UPD).
+"""Robot presets: everything robot-specific the geometry and the planner need (footprint, critical values,
+Bellone, UPD, turning radius).
 
 A preset is one YAML file under ``hybridtrav/config/robots`` (found by ``config.loading.shipped_config``),
 or any file of that shape given by path.
@@ -96,6 +97,9 @@ class RobotPreset(_Strict):
     bellone: BelloneSettings = BelloneSettings()
     upd: UpdSettings = UpdSettings()
     footprint_check: FootprintCheckSettings = FootprintCheckSettings()
+    min_turning_radius: float = Field(1.0, gt=0, allow_inf_nan=False,
+                                      description="m: the tightest arc the planner drives")
+    turn_in_place: bool = Field(True, description="skid-steer: may turn on the spot")
 
 
 def robot_preset_names() -> list[str]:

@@ -29,7 +29,7 @@ def make_geometry(config: PipelineConfig):
 
 
 def make_footprint_checker(config: PipelineConfig):
-    """The exact footprint check of the configured robot (used to validate planned paths)."""
+    """The exact footprint check of the configured robot (its footprint_check policy)."""
     from hybridtrav.geometry.footprint_check import FootprintChecker
 
     return FootprintChecker(config.robot_preset())

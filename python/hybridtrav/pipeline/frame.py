@@ -112,6 +112,9 @@ class Frame:
     - `camera`: the calibration belonging to `image`; its size must match the image.
     - `labels`: optional (H, W) integer ground-truth mask of raw RELLIS-3D ids (oracle segmenter).
     - `index`: position of the frame in its sequence.
+    - `T_body_lidar`: optional 4x4 pose of the LIDAR on the robot body (x forward), the source's static
+      calibration; without it the robot's heading is the camera's viewing direction
+      (planning/heading.py).
     A frame with neither cloud nor image is allowed: it carries only a pose (a motion update).
     """
 
@@ -123,9 +126,12 @@ class Frame:
     camera: CameraCalibration | None = None
     labels: np.ndarray | None = None
     index: int = 0
+    T_body_lidar: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         self.T_map_lidar = check_rigid_transform(self.T_map_lidar, "Frame.T_map_lidar")
+        if self.T_body_lidar is not None:
+            self.T_body_lidar = check_rigid_transform(self.T_body_lidar, "Frame.T_body_lidar")
         if not np.isfinite(self.stamp):
             raise ValueError(f"Frame.stamp must be finite seconds, got {self.stamp!r}")
         self.stamp = float(self.stamp)

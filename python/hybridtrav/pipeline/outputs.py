@@ -89,11 +89,12 @@ class RunOutputs:
             from hybridtrav.io.figures import render_frame
 
             picture = render_frame(self.folder / "frames" / f"{index:06d}.png", cost_view(result.grid), image=image,
-                                   mask=result.mask, robot_pose=robot_pose_2d(result.T_map_lidar),
+                                   mask=result.mask, robot_pose=result.robot_pose(),
                                    title=f"frame {index}, t = {result.stamp:.1f} s")
             self.frame_pictures.append(picture)
 
-    def finish(self, path_xy: Optional[np.ndarray] = None, goal_xy=None, image=None) -> dict[str, Path]:
+    def finish(self, path_xy: Optional[np.ndarray] = None, goal_xy=None, image=None,
+               plan_status: Optional[str] = None) -> dict[str, Path]:
         """Close the bags and write the end-of-run files; returns what was written."""
         written: dict[str, Path] = {}
         if self.last is not None and self._last_in_bags != self._frames - 1:
@@ -118,9 +119,10 @@ class RunOutputs:
                                              free_thresh=self.settings.free_thresh)
         written["layers"] = save_grid_npz(self.folder / "layers.npz", grid, frame_id="map", stamp=self.last.stamp)
         written["picture"] = render_frame(self.folder / "cost_map.png", cost_view(grid), image=image,
-                                          mask=self.last.mask, robot_pose=robot_pose_2d(self.last.T_map_lidar),
+                                          mask=self.last.mask, robot_pose=self.last.robot_pose(),
                                           path_xy=path_xy, goal_xy=goal_xy,
-                                          title="fused traversability cost and planned path")
+                                          title="fused traversability cost; " + (plan_status or (
+                                              "planned path" if path_xy is not None else "no path planned")))
         if self.settings.animation and self.frame_pictures:
             written["animation"] = write_animation(self.frame_pictures, self.folder / "drive.gif")
         return written

@@ -51,6 +51,14 @@ class PipelineResult:
     T_map_lidar: np.ndarray
     mask: Optional[np.ndarray] = None
     timings: dict[str, float] = field(default_factory=dict)
+    forward: np.ndarray = field(default_factory=lambda: np.array([1.0, 0.0, 0.0]))  # body x in the LIDAR frame
+    T_body_lidar: Optional[np.ndarray] = None
+
+    def robot_pose(self) -> tuple[float, float, float]:
+        """(x, y, yaw) of the robot body in the map (planning/heading.py): the goal ahead and the arrow."""
+        from hybridtrav.planning.heading import robot_pose_2d
+
+        return robot_pose_2d(self.T_map_lidar, self.forward, self.T_body_lidar)
 
 
 class Pipeline:
@@ -68,6 +76,8 @@ class Pipeline:
         self._pending: Optional[SemanticObservation] = None
         self._lock = threading.Lock()  # guards the projector and the pending observation
         self.last_pose: Optional[np.ndarray] = None
+        self.forward = np.array([1.0, 0.0, 0.0])  # the robot's forward direction in the LIDAR frame
+        self.T_body_lidar: Optional[np.ndarray] = None
         self.last_stamp = 0.0
 
     # --- 1. elevation mapping ----------------------------------------------------------------
@@ -82,7 +92,17 @@ class Pipeline:
         elif frame.pose_covariance is not None:
             self.mapper.predict(frame.pose_covariance, frame.stamp)
         self.last_pose, self.last_stamp = frame.T_map_lidar, frame.stamp
+        self._remember_heading(frame)
         return time.perf_counter() - start
+
+    def _remember_heading(self, frame: Frame) -> None:
+        from hybridtrav.planning.heading import forward_in_lidar
+
+        if frame.T_body_lidar is not None:
+            self.T_body_lidar = frame.T_body_lidar
+            self.forward = forward_in_lidar(T_body_lidar=frame.T_body_lidar)
+        elif frame.camera is not None and self.T_body_lidar is None:
+            self.forward = forward_in_lidar(T_camera_lidar=frame.camera.T_camera_lidar)
 
     # --- 2. semantic segmentation ------------------------------------------------------------
     def segment_step(self, frame: Frame) -> Optional[SemanticObservation]:
@@ -130,7 +150,8 @@ class Pipeline:
         timings["generation"] = time.perf_counter() - start
         pose = self.last_pose if self.last_pose is not None else np.eye(4)
         return PipelineResult(grid=grid, stamp=self.last_stamp, T_map_lidar=pose,
-                              mask=observation.mask if observation else None, timings=timings)
+                              mask=observation.mask if observation else None, timings=timings,
+                              forward=self.forward.copy(), T_body_lidar=self.T_body_lidar)
 
     def _semantic_layers(self, grid, observation: Optional[SemanticObservation]) -> None:
         """Write the semantic layers: the projector fuses the new mask (if any) into its evidence."""

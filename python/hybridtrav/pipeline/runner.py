@@ -23,7 +23,7 @@ import numpy as np
 
 from hybridtrav.config.settings import PipelineConfig, load_pipeline_config
 from hybridtrav.pipeline.frame import Frame
-from hybridtrav.pipeline.outputs import RunOutputs, robot_pose_2d
+from hybridtrav.pipeline.outputs import RunOutputs
 from hybridtrav.pipeline.pipeline import Pipeline, PipelineResult
 
 log = logging.getLogger(__name__)
@@ -116,22 +116,24 @@ def frame_count(frames: Any, max_frames: Optional[int]) -> Optional[int]:
 
 
 def plan_ahead(last: PipelineResult, config: PipelineConfig, goal_distance: float):
-    """(path, goal) on the last map: A* towards the reachable cell ``goal_distance`` m ahead of the robot."""
-    from hybridtrav.pipeline.build import make_footprint_checker
-    from hybridtrav.planning.goal import footprint_predicate, goal_ahead, plan_on_grid
+    """(PlanOutcome, goal or None) on the last map: the footprint lattice planner towards the reachable
+    known cell nearest to ``goal_distance`` m ahead of the robot body (planning/goal.py)."""
+    from hybridtrav.planning.goal import goal_ahead
 
-    grid, pose = last.grid, robot_pose_2d(last.T_map_lidar)
-    checker = make_footprint_checker(config)
-    ok = footprint_predicate(grid, checker)
-    goal_cell = goal_ahead(grid, pose, goal_distance, config.planner, acceptable=lambda r, c: ok(r, c, pose[2]))
-    if goal_cell is None:
-        return None, None
-    goal = grid.position_of(*goal_cell)
-    try:
-        return plan_on_grid(grid, pose[:2], goal_cell, config.planner, checker), goal
-    except ValueError as error:  # the robot left the map, say
-        log.warning("no plan: %s", error)
-        return None, goal
+    goal, outcome = goal_ahead(last.grid, last.robot_pose(), goal_distance, config.planner)
+    if not outcome.ok:
+        log.warning("no path planned: %s", outcome.message)
+    return outcome, goal
+
+
+def _plan_title(outcome) -> str:
+    """What the end-of-run picture's title says about planning."""
+    if outcome is None:
+        return "no path planned"
+    if outcome.ok:
+        return f"planned path ({outcome.length:.1f} m)"
+    return f"no path: {outcome.status.replace('_', ' ')}" + (
+        f" ({outcome.block_reason.replace('_', ' ')})" if outcome.block_reason != "none" else "")
 
 
 def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = None, overrides: Optional[dict] = None,
@@ -145,7 +147,7 @@ def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = 
     ``overrides`` on top. ``on_start(total)`` hears the number of frames (None if unknown) before the
     first one, ``on_frame(count, result)`` after each. ``out`` must be new or empty, or (``overwrite``)
     an earlier run's folder, emptied first (pipeline/run_folder.py; ``keep``: entries of this run already
-    there). Returns (RunSummary, PlannedPath or None, goal).
+    there). Returns (RunSummary, PlanOutcome (None without frames), goal or None).
     """
     from hybridtrav.datasets.sources import open_source
     from hybridtrav.pipeline.run_folder import RunFolder
@@ -169,6 +171,7 @@ def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = 
         path = goal = None
         if summary.last is not None:
             path, goal = plan_ahead(summary.last, config, goal_distance)
-        summary.written = outputs.finish(path.positions if path is not None else None, goal, summary.last_image)
+        summary.written = outputs.finish(path.positions if path is not None and path.ok else None, goal,
+                                         summary.last_image, plan_status=_plan_title(path))
         folder.close(summary.frames, summary.interrupted, summary.written)
     return summary, path, goal

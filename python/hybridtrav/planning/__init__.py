@@ -1,9 +1,10 @@
-"""Terrain-aware A* on a finished cost map, and the goal ahead of the robot."""
+"""Planning with the robot's oriented footprint on a finished cost map, and the goal ahead of the robot."""
 
 from hybridtrav import lazy_exports
 
 _EXPORTS = {
-    "hybridtrav.planning.planner": "PlannerConfig PlannedPath plan_path footprint_costs",
-    "hybridtrav.planning.goal": "goal_ahead plan_on_grid footprint_predicate",
+    "hybridtrav.planning.planner": "PlannerConfig PlanOutcome plan_on_grid",
+    "hybridtrav.planning.goal": "goal_ahead",
+    "hybridtrav.planning.heading": "robot_pose_2d forward_in_lidar",
 }
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

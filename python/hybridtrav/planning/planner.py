@@ -1,183 +1,206 @@
-"""Terrain-aware A* on a fused cost map (8-connected, cost-weighted, footprint-aware).
+"""Planning with the robot's oriented footprint: the settings, and one call on a GridMap layer.
 
-The robot is planned as a disc of radius ``footprint_radius`` (its circumscribed circle: a
-conservative stand-in for its rectangle at any heading): a cell is blocked when any cell under the
-disc is lethal (cost >= 1) or, by the unknown policy, unknown, or when more than
-``max_unknown_fraction`` of the disc is unknown; otherwise its traversal cost is the mean cost under
-the disc. The
-step cost between neighbouring cells is ``distance * (1 + cost_weight * mean_cost)``, so the planner
-trades path length against terrain cost; the heuristic (straight-line distance) stays admissible.
-After planning, every pose of the path is checked again with the exact footprint test (if given).
+The search is the C++ state-lattice planner (``hybridtrav._core.LatticePlanner``, docs/planning.md):
+states (x, y, yaw), every pose checked with the robot's exact rectangle at its heading and costed by
+the cells under it, so a returned path never needs re-checking. ``PlannerConfig`` is the one
+planner settings type (the ``planner`` section of the pipeline configuration); the footprint and
+turning radius left as None are filled from the robot preset by ``PipelineConfig``.
+``plan_on_grid`` plans and returns a ``PlanOutcome``: the poses, or the reason why there is none.
 """
 
 from __future__ import annotations
 
-import heapq
 import math
 from dataclasses import dataclass
-from typing import Callable, Literal, Optional
+from functools import lru_cache
+from typing import Literal, Optional
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-UnknownPolicy = Literal["lethal", "cost"]
-RADIUS_STEP = 0.05  # m: the planning disc is rounded up to this
-
-_NEIGHBOURS = [(-1, -1), (-1, 0), (-1, 1), (0, -1), (0, 1), (1, -1), (1, 0), (1, 1)]
+UnknownPolicy = Literal["lethal", "cost", "ignore"]
+_CORE_POLICY = {"lethal": "lethal", "cost": "fixed_cost", "ignore": "ignore"}
+ROBOT_FIELDS = ("footprint_length", "footprint_width", "min_turning_radius", "in_place_rotation")
 
 
 class PlannerConfig(BaseModel):
-    """A* settings: footprint disc radius (m), weight of terrain cost against distance, unknown cells.
+    """Settings of the footprint lattice planner (SI units, radians).
 
-    ``footprint_radius`` None means "from the robot": the pipeline's configuration fills it with
-    ``planning_radius`` of the robot preset's footprint; the planner itself needs a number.
+    ``footprint_length``/``footprint_width`` (body x/y), ``min_turning_radius`` and
+    ``in_place_rotation`` None mean "from the robot preset" (the pipeline configuration fills them);
+    the planner itself needs numbers. ``unknown``: unknown cells are lethal, cost ``unknown_cost``
+    (``cost``), or are left out of the mean (``ignore``); any pose seeing more than
+    ``max_unknown_fraction`` unknown cells is lethal. ``heuristic_weight`` 1.5 (weighted A*) returns
+    a path costing at most 1.5x the optimum, in practice 2-4 % more, with 10-2000x fewer expansions
+    (docs/planning.md, Speed); 1.0 is the optimum on the lattice.
     """
 
     model_config = ConfigDict(extra="forbid", frozen=True)
 
-    footprint_radius: Optional[float] = Field(None, ge=0.0, allow_inf_nan=False)
+    footprint_length: Optional[float] = Field(None, gt=0.0, allow_inf_nan=False)
+    footprint_width: Optional[float] = Field(None, gt=0.0, allow_inf_nan=False)
+    min_turning_radius: Optional[float] = Field(None, gt=0.0, allow_inf_nan=False)
+    in_place_rotation: Optional[bool] = None
     cost_weight: float = Field(10.0, ge=0.0, allow_inf_nan=False)
     unknown: UnknownPolicy = "cost"
     unknown_cost: float = Field(0.5, ge=0.0, lt=1.0)
-    max_unknown_fraction: float = Field(1.0, ge=0.0, le=1.0)
+    max_unknown_fraction: float = Field(0.3, ge=0.0, le=1.0)
+    lethal_cost: float = Field(1.0, gt=0.0, le=1.0)
+    yaw_bins: int = Field(16, ge=8, le=128, description="headings, a multiple of 8")
+    step_length: float = Field(0.5, gt=0.0, allow_inf_nan=False)
+    reverse: bool = False
+    reverse_penalty: float = Field(2.0, ge=1.0, allow_inf_nan=False)
+    rotation_cost: float = Field(1.0, ge=0.0, allow_inf_nan=False, description="m per radian turned in place")
+    heuristic_weight: float = Field(1.5, ge=1.0, allow_inf_nan=False)
+    max_expansions: int = Field(200_000, ge=1, description="search budget: expanded states")
+    goal_tolerance: float = Field(0.3, ge=0.0, allow_inf_nan=False, description="m")
 
-    def radius(self) -> float:
-        """The footprint radius in metres; ValueError when it was left to the robot and not filled in."""
-        if self.footprint_radius is None:
-            raise ValueError("PlannerConfig.footprint_radius is not set (load it with the pipeline configuration, "
-                             "which takes it from the robot preset, or give it in metres)")
-        return self.footprint_radius
+    @field_validator("yaw_bins")
+    @classmethod
+    def _multiple_of_eight(cls, value: int) -> int:
+        if value % 8:
+            raise ValueError(f"yaw_bins must be a multiple of 8 in [8, 128], got {value}")
+        return value
+
+    def missing_robot_fields(self) -> list[str]:
+        return [name for name in ROBOT_FIELDS if getattr(self, name) is None]
+
+    def to_core(self):
+        """The ``_core.LatticePlannerSettings``; ValueError when a robot field was left unset."""
+        from hybridtrav import _core
+
+        missing = self.missing_robot_fields()
+        if missing:
+            raise ValueError(f"PlannerConfig {', '.join(missing)} not set: load it with the pipeline configuration "
+                             "(which takes them from the robot preset) or give them")
+        return _core.LatticePlannerSettings(
+            footprint_length=self.footprint_length, footprint_width=self.footprint_width,
+            min_turning_radius=self.min_turning_radius, allow_in_place_rotation=self.in_place_rotation,
+            cost_weight=self.cost_weight, unknown_policy=_CORE_POLICY[self.unknown], unknown_cost=self.unknown_cost,
+            max_unknown_fraction=self.max_unknown_fraction, lethal_cost=self.lethal_cost, yaw_bins=self.yaw_bins,
+            step_length=self.step_length, allow_reverse=self.reverse, reverse_penalty=self.reverse_penalty,
+            rotation_cost=self.rotation_cost, heuristic_weight=self.heuristic_weight,
+            max_expansions=self.max_expansions, goal_tolerance_xy=self.goal_tolerance)
 
 
-def planning_radius(footprint) -> float:
-    """The disc the planner uses for a robot footprint: its circumscribed circle (covering the robot at
-    any heading), rounded up to whole ``RADIUS_STEP`` metres (the Warthog's 1.52 x 1.38 m: 1.03 -> 1.05 m)."""
-    if footprint.shape == "circle":
-        circumscribed = footprint.radius
-    elif footprint.shape == "rectangle":
-        circumscribed = math.hypot(footprint.length / 2, footprint.width / 2)
-    else:
-        circumscribed = max(math.hypot(x, y) for x, y in footprint.vertices)
-    steps = math.ceil(round(circumscribed / RADIUS_STEP, 9))
-    return round(steps * RADIUS_STEP, 9)
+def robot_planner_fields(preset) -> dict:
+    """The planner fields a robot preset gives: its footprint's bounding rectangle (a circle or a
+    polygon is planned as the rectangle around it: conservative), turning radius, in-place turning."""
+    length, width = preset.footprint.extent()
+    return {"footprint_length": length, "footprint_width": width,
+            "min_turning_radius": preset.min_turning_radius, "in_place_rotation": preset.turn_in_place}
+
+
+@lru_cache(maxsize=8)
+def lattice_planner(config: PlannerConfig):
+    """The C++ planner for ``config`` (cached: it keeps its motion primitives between calls)."""
+    from hybridtrav import _core
+
+    return _core.LatticePlanner(config.to_core())
 
 
 @dataclass
-class PlannedPath:
-    """A planned path: cells (row, col), their centres (x, y) in metres, its length and summed cost."""
+class PlanOutcome:
+    """What planning found. ``status``: success, start_blocked, goal_blocked, goal_enclosed or
+    budget_exhausted; ``block_reason`` (blocked start/goal): lethal_cell, off_map, unknown_cell or
+    unknown_fraction; ``message``: one sentence for people. ``poses`` (N, 3) x, y, yaw (N = 0 without
+    a path), ``cells`` their (row, col), ``direction`` +1 forward, -1 reverse, 0 turning in place."""
 
-    cells: np.ndarray
-    positions: np.ndarray
-    length: float
-    cost: float
+    status: str
+    message: str
+    block_reason: str = "none"
+    poses: np.ndarray = None
+    cells: np.ndarray = None
+    direction: np.ndarray = None
+    length: float = 0.0
+    cost: float = 0.0
+    expansions: int = 0
+
+    def __post_init__(self) -> None:
+        if self.poses is None:
+            self.poses = np.zeros((0, 3))
+        if self.cells is None:
+            self.cells = np.zeros((0, 2), dtype=np.int64)
+        if self.direction is None:
+            self.direction = np.zeros(0, dtype=np.int32)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "success"
+
+    @property
+    def positions(self) -> np.ndarray:
+        """(N, 2) x, y of the poses."""
+        return self.poses[:, :2]
+
+    @property
+    def yaws(self) -> np.ndarray:
+        return self.poses[:, 2]
+
+    def summary(self) -> str:
+        """One line: the path's length and cost, or why there is none."""
+        if self.ok:
+            return f"planned path: {self.length:.1f} m, cost {self.cost:.1f} ({len(self.poses)} poses)"
+        return f"no path ({self.status.replace('_', ' ')}): {self.message}"
 
 
-def _disc_offsets(radius_cells: float) -> list[tuple[int, int]]:
-    reach = int(math.floor(radius_cells))
-    return [
-        (dr, dc)
-        for dr in range(-reach, reach + 1)
-        for dc in range(-reach, reach + 1)
-        if dr * dr + dc * dc <= radius_cells * radius_cells + 1e-9
-    ]
+def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: tuple[float, float],
+                 config: PlannerConfig, goal_yaw: Optional[float] = None, robot_at_start: bool = True) -> PlanOutcome:
+    """Plan on ``layer`` of ``grid`` from ``start`` = (x, y, yaw) to ``goal_xy`` with the robot's
+    oriented footprint. Bad input raises: ValueError for a start or goal outside the map or not
+    finite, infinite costs (NaN = unknown is fine), unset robot fields; KeyError for a missing layer.
 
-
-def footprint_costs(cost: np.ndarray, resolution: float, config: PlannerConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Per cell: (blocked, mean cost under the footprint disc centred there). Map edges block, and
-    so does a disc whose unknown share exceeds ``max_unknown_fraction``."""
-    if cost.ndim != 2:
-        raise ValueError(f"cost map must be 2-D, got shape {cost.shape}")
-    unknown = ~np.isfinite(cost)
-    filled = np.where(unknown, config.unknown_cost, np.clip(cost, 0.0, 1.0)).astype(np.float64)
-    lethal = (filled >= 1.0) | (unknown if config.unknown == "lethal" else np.zeros_like(unknown))
-    offsets = _disc_offsets(config.radius() / resolution)
-    reach = max(max(abs(dr), abs(dc)) for dr, dc in offsets)
-    rows, cols = cost.shape
-    padded_cost = np.pad(filled, reach, constant_values=1.0)
-    padded_lethal = np.pad(lethal, reach, constant_values=True)  # outside the map is not drivable
-    padded_unknown = np.pad(unknown, reach, constant_values=True)
-    total = np.zeros((rows, cols))
-    unknown_count = np.zeros((rows, cols))
-    blocked = np.zeros((rows, cols), dtype=bool)
-    for dr, dc in offsets:
-        window = (slice(reach + dr, reach + dr + rows), slice(reach + dc, reach + dc + cols))
-        total += padded_cost[window]
-        unknown_count += padded_unknown[window]
-        blocked |= padded_lethal[window]
-    blocked |= unknown_count > config.max_unknown_fraction * len(offsets)
-    return blocked, total / len(offsets)
-
-
-def plan_path(
-    cost: np.ndarray,
-    resolution: float,
-    start: tuple[int, int],
-    goal: tuple[int, int],
-    config: PlannerConfig = PlannerConfig(),
-    position_of: Optional[Callable[[int, int], tuple[float, float]]] = None,
-    footprint_ok: Optional[Callable[[int, int, float], bool]] = None,
-) -> Optional[PlannedPath]:
-    """A* from cell ``start`` to cell ``goal`` (both (row, col)); None when no path exists.
-
-    ``position_of`` converts cells to metres (defaults to col/row times the resolution);
-    ``footprint_ok(row, col, yaw)`` is the exact footprint check applied to every pose of the result.
+    ``robot_at_start``: the robot stands at the start, so unknown cells under it (within its
+    circumscribed circle) are ground it stands on, planned as known cells of ``unknown_cost``; a
+    LIDAR on the robot cannot see the ground below itself (about 2.5 m around a 1 m high Ouster), and
+    without this every plan from the robot's own position would be blocked by unknown ground. A
+    lethal cell under the robot still blocks the start.
     """
-    if not (math.isfinite(resolution) and resolution > 0):
-        raise ValueError(f"resolution must be > 0, got {resolution}")
-    blocked, mean_cost = footprint_costs(cost, resolution, config)
-    rows, cols = cost.shape
-    for name, (r, c) in (("start", start), ("goal", goal)):
-        if not (0 <= r < rows and 0 <= c < cols):
-            raise ValueError(f"{name} cell {(r, c)} is outside the map of shape {cost.shape}")
-    if blocked[start] or blocked[goal]:
-        return None
-    g_score = np.full(cost.shape, np.inf)
-    parent = np.full(cost.shape + (2,), -1, dtype=np.int64)
-    g_score[start] = 0.0
-    goal_r, goal_c = goal
+    if len(start) != 3:
+        raise ValueError(f"start must be (x, y, yaw), got {tuple(start)!r}")
+    if len(goal_xy) != 2:
+        raise ValueError(f"goal must be (x, y), got {tuple(goal_xy)!r}")
+    start = tuple(float(v) for v in start)
+    goal = tuple(float(v) for v in goal_xy)
+    for name, values in (("start", start), ("goal", goal)):
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"{name} {values} is not finite")
+    planner = lattice_planner(config)
+    planned_on, planned_layer = grid, layer
+    if robot_at_start and layer in grid and grid.contains_position(start[0], start[1]):
+        planned_on, planned_layer = _with_ground_under_robot(grid, layer, start, config)
+    result = planner.plan(planned_on, planned_layer, start, goal, goal_yaw=goal_yaw)
+    poses = np.asarray(result.poses, dtype=np.float64)
+    return PlanOutcome(status=result.status, message=result.message, block_reason=result.block_reason, poses=poses,
+                       cells=_cells_of(grid, poses), direction=np.asarray(result.direction),
+                       length=float(result.length), cost=float(result.cost), expansions=int(result.expansions))
 
-    def heuristic(r: int, c: int) -> float:
-        return math.hypot(r - goal_r, c - goal_c) * resolution
 
-    frontier = [(heuristic(*start), 0.0, start)]
-    closed = np.zeros(cost.shape, dtype=bool)
-    while frontier:
-        _, g, (r, c) = heapq.heappop(frontier)
-        if closed[r, c]:
-            continue
-        closed[r, c] = True
-        if (r, c) == goal:
-            break
-        for dr, dc in _NEIGHBOURS:
-            nr, nc = r + dr, c + dc
-            if not (0 <= nr < rows and 0 <= nc < cols) or closed[nr, nc] or blocked[nr, nc]:
-                continue
-            step = resolution * (math.sqrt(2.0) if dr and dc else 1.0)
-            candidate = g + step * (1.0 + config.cost_weight * mean_cost[nr, nc])
-            if candidate < g_score[nr, nc]:
-                g_score[nr, nc] = candidate
-                parent[nr, nc] = (r, c)
-                heapq.heappush(frontier, (candidate + heuristic(nr, nc), candidate, (nr, nc)))
-    if not closed[goal]:
-        return None
-    cells = [goal]
-    while cells[-1] != start:
-        r, c = cells[-1]
-        cells.append((int(parent[r, c, 0]), int(parent[r, c, 1])))
-    cells.reverse()
-    cells_array = np.array(cells, dtype=np.int64)
-    to_position = position_of or (lambda r, c: (c * resolution, r * resolution))
-    positions = np.array([to_position(int(r), int(c)) for r, c in cells_array], dtype=np.float64)
-    if footprint_ok is not None:
-        for i, (r, c) in enumerate(cells_array):
-            nxt = positions[min(i + 1, len(positions) - 1)] - positions[max(i - 1, 0)]
-            yaw = math.atan2(nxt[1], nxt[0]) if np.any(nxt) else 0.0
-            if not footprint_ok(int(r), int(c), yaw):
-                return None
-    steps = np.diff(positions, axis=0)
-    return PlannedPath(
-        cells=cells_array,
-        positions=positions,
-        length=float(np.hypot(steps[:, 0], steps[:, 1]).sum()),
-        cost=float(g_score[goal]),
-    )
+def _with_ground_under_robot(grid, layer: str, start, config: PlannerConfig):
+    """(grid, layer) to plan on: ``grid`` itself when the robot's circle is known, else a one-layer
+    copy whose unknown cells inside the circle hold ``unknown_cost``."""
+    from hybridtrav import _core
+
+    # the circle covers the footprint at the snapped start (cell centre, nearest lattice heading)
+    radius = 0.5 * math.hypot(config.footprint_length, config.footprint_width) + grid.resolution
+    cells = grid.cells_in_circle((start[0], start[1]), radius)
+    values = np.array(grid[layer])
+    under = values[cells[:, 0], cells[:, 1]]
+    if np.isfinite(under).all():
+        return grid, layer
+    copy = _core.GridMap(length=grid.length, resolution=grid.resolution, center=grid.center)
+    if copy.shape != grid.shape or copy.position_of(0, 0) != grid.position_of(0, 0):
+        raise RuntimeError("GridMap copy does not line up with the original")  # a defect, not bad input
+    values[cells[:, 0], cells[:, 1]] = np.where(np.isfinite(under), under, config.unknown_cost)
+    copy.add_layer(layer)
+    copy[layer] = values.astype(np.float32)
+    return copy, layer
+
+
+def _cells_of(grid, poses: np.ndarray) -> np.ndarray:
+    if not len(poses):
+        return np.zeros((0, 2), dtype=np.int64)
+    x0, y0 = grid.position_of(0, 0)
+    cols = np.rint((poses[:, 0] - x0) / grid.resolution).astype(np.int64)
+    rows = np.rint((poses[:, 1] - y0) / grid.resolution).astype(np.int64)
+    return np.stack([rows, cols], axis=1)

@@ -51,12 +51,17 @@ def test_run_writes_every_output(small_sequence, tmp_path):
     assert {"elevation", "geometric_cost", "semantic_cost", "fused_cost"} <= set(grid.layers)
     nav2 = read_nav2_map(out / "cost_map.yaml")
     assert nav2 is not None
-    # plan on the saved map, from the robot's last position to a point 5 m away
+    # plan on the saved map, from the robot's own position (the map's centre) to a point 5 m away
     x, y = grid.center
     result = runner.invoke(app, ["plan", str(out / "layers.npz"), f"--start={x},{y}", f"--goal={x + 5},{y}",
                                  "--out", str(tmp_path / "plan.png")])
-    assert result.exit_code in (0, 2), result.output  # 2 = "no drivable path", said clearly
-    assert ("path:" in result.output) or ("no drivable path" in result.output)
+    assert result.exit_code in (0, 1), result.output  # 1 = no path, with the planner's reason
+    if result.exit_code == 1:
+        assert "no drivable path" in result.output
+        assert any(why in result.output for why in ("blocked", "walled off", "budget"))
+    else:
+        assert "path:" in result.output
+    assert (tmp_path / "plan.png").is_file()
 
 
 def test_refusals_leave_earlier_outputs(small_sequence, tmp_path):

@@ -16,12 +16,8 @@ from hybridtrav.config.settings import load_pipeline_config
 from hybridtrav.datasets.rellis3d import read_ouster_bin, read_point_labels
 from hybridtrav.datasets.rellis3d_sequence import Rellis3DSequence
 from hybridtrav.evaluation.scoring import GroundTruth, path_crosses_lethal, score_lethal
-from hybridtrav.pipeline.build import make_footprint_checker
-from hybridtrav.pipeline.outputs import robot_pose_2d
 from hybridtrav.pipeline.pipeline import Pipeline
-from hybridtrav.pipeline.runner import run_frames
-from hybridtrav.planning.goal import goal_ahead, plan_on_grid
-from hybridtrav.planning.planner import PlannerConfig
+from hybridtrav.pipeline.runner import plan_ahead, run_frames
 
 ORACLE = {"segmentation": {"kind": "oracle"}}
 
@@ -55,14 +51,16 @@ def test_lethal_cells_match_the_truth(drive, drive_result):
 def test_planned_path_never_crosses_true_lethal(drive, drive_result):
     config, summary = drive_result
     grid = summary.last.grid
-    pose = robot_pose_2d(summary.last.T_map_lidar)
-    planner = PlannerConfig(**config.planner.model_dump())
-    goal = goal_ahead(grid, pose, 15.0, planner)
-    path = plan_on_grid(grid, pose[:2], goal, planner, make_footprint_checker(config))
-    assert path is not None and path.length > 10.0
+    path, goal = plan_ahead(summary.last, config, 15.0)
+    assert path.ok, path.message
+    assert path.length > 10.0
     assert path_crosses_lethal(path.positions, GroundTruth.load(drive / "ground_truth.npz")) == 0
     fused = np.array(grid["fused_cost"])
     assert all(not fused[r, c] >= 1.0 for r, c in path.cells)
+    # the goal lies ahead of the robot body (the simulated LIDAR looks forward: T_body_lidar has no yaw)
+    x, y, yaw = summary.last.robot_pose()
+    ahead = (goal[0] - x) * np.cos(yaw) + (goal[1] - y) * np.sin(yaw)
+    assert ahead > 10.0
 
 
 def test_elevation_close_to_true_height(drive, drive_result):

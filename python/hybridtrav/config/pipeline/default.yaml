@@ -17,12 +17,24 @@ fusion:                   # t_f = alpha t_t + beta t_g (normalised), lethal wher
   alpha: 0.5
   beta: 0.5
   one_known: use_known    # where only one cost is known: use it (use_known) or leave unknown
-planner:
-  footprint_radius: null  # m; null = the robot's circumscribed disc rounded up to 5 cm (warthog: 1.05)
-  cost_weight: 10.0       # step cost = distance * (1 + cost_weight * cost)
-  unknown: cost           # unknown cells: lethal, or cost (unknown_cost)
+planner:                  # the footprint lattice planner (docs/planning.md)
+  footprint_length: null  # m, body x; null = the robot preset's footprint (warthog 1.52, small_wheeled 0.51)
+  footprint_width: null   # m, body y; null = from the robot preset (warthog 1.38, small_wheeled 0.43)
+  min_turning_radius: null  # m; null = the robot preset's (warthog 1.0, small_wheeled 0.5)
+  in_place_rotation: null # turn on the spot (skid-steer); null = the robot preset's turn_in_place
+  cost_weight: 10.0       # step cost = distance * (1 + cost_weight * mean cost under the footprint)
+  unknown: cost           # unknown cells: lethal, cost (unknown_cost) or ignore (left out of the mean)
   unknown_cost: 0.5
   max_unknown_fraction: 0.3  # a pose seeing more unknown ground than this is blocked (as the footprint check)
+  lethal_cost: 1.0
+  yaw_bins: 16            # headings of the lattice, a multiple of 8
+  step_length: 0.5        # m, nominal length of a motion primitive
+  reverse: false          # also drive backwards (cost x reverse_penalty)
+  reverse_penalty: 2.0
+  rotation_cost: 1.0      # m of travel equivalent to one radian turned on the spot
+  heuristic_weight: 1.5   # weighted A*: <= 1.5x the optimum (2-4 % in practice), 10-2000x fewer expansions
+  max_expansions: 200000  # search budget (expanded states)
+  goal_tolerance: 0.3     # m: a pose this close to the goal reaches it
 outputs:
   nav2_mode: trinary      # nav2 map_server image mode: trinary or scale
   occupied_thresh: 0.65

@@ -16,6 +16,8 @@ geometric:
   step_critical_cells: 12
   step_count_ratio: 1.0
   min_valid_fraction: 0.5
+min_turning_radius: 0.5     # m: skid-steer (Jackal-like), it can also turn on the spot
+turn_in_place: true
 footprint:
   shape: rectangle
   length: 0.51

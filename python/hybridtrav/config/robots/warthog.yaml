@@ -24,6 +24,8 @@ geometric:
   step_critical_cells: 12     # a lone high cell (9 cells see it) is down-weighted to 9/12
   step_count_ratio: 1.0       # count cells whose first-window step exceeds h_crit (as traversability_estimation)
   min_valid_fraction: 0.5
+min_turning_radius: 1.0     # m: skid-steer, it can also turn on the spot; the arcs the lattice planner drives
+turn_in_place: true
 footprint:
   shape: rectangle
   length: 1.52
