@@ -20,7 +20,7 @@ from typing import Optional
 import numpy as np
 
 from hybridtrav.layers import FUSED_COST
-from hybridtrav.planning.planner import PlannerConfig, PlanOutcome, plan_on_grid
+from hybridtrav.planning.planner import PlannerConfig, PlanOutcome, explain_enclosed, plan_on_grid
 
 _TRY_NEXT = ("goal_blocked", "goal_enclosed")
 
@@ -56,7 +56,7 @@ def goal_ahead(grid, pose: tuple[float, float, float], distance: float, config: 
         if any(math.hypot(goal[0] - gx, goal[1] - gy) < spacing for gx, gy in tried):
             continue
         tried.append(goal)
-        outcome = plan_on_grid(grid, layer, (x, y, yaw), goal, config)
+        outcome = plan_on_grid(grid, layer, (x, y, yaw), goal, config, explain=False)
         first = first or goal
         if outcome.status not in _TRY_NEXT:
             return (goal if outcome.ok else first), outcome
@@ -64,6 +64,8 @@ def goal_ahead(grid, pose: tuple[float, float, float], distance: float, config: 
             break
     if outcome is None:  # every candidate lay within the tolerance of another: cannot happen with tries >= 1
         raise AssertionError("goal_ahead tried no candidate")
+    if outcome.status == "goal_enclosed":
+        explain_enclosed(outcome, grid, layer, (x, y, yaw), tried[-1], config)
     outcome.message = (f"no reachable goal near {distance:g} m ahead ({target[0]:.1f}, {target[1]:.1f}): "
                        f"{len(tried)} candidate goals tried, the last one: {outcome.message}")
     return first, outcome

@@ -103,7 +103,8 @@ def lattice_planner(config: PlannerConfig):
 class PlanOutcome:
     """What planning found. ``status``: success, start_blocked, goal_blocked, goal_enclosed or
     budget_exhausted; ``block_reason`` (blocked start/goal): lethal_cell, off_map, unknown_cell or
-    unknown_fraction; ``message``: one sentence for people. ``poses`` (N, 3) x, y, yaw (N = 0 without
+    unknown_fraction, and for goal_enclosed unknown_fraction/unknown_cell when unseen ground, not
+    obstacles, closes the way (see ``explain_enclosed``); ``message``: one sentence for people. ``poses`` (N, 3) x, y, yaw (N = 0 without
     a path), ``cells`` their (row, col), ``direction`` +1 forward, -1 reverse, 0 turning in place."""
 
     status: str
@@ -145,7 +146,8 @@ class PlanOutcome:
 
 
 def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: tuple[float, float],
-                 config: PlannerConfig, goal_yaw: Optional[float] = None, robot_at_start: bool = True) -> PlanOutcome:
+                 config: PlannerConfig, goal_yaw: Optional[float] = None, robot_at_start: bool = True,
+                 explain: bool = True) -> PlanOutcome:
     """Plan on ``layer`` of ``grid`` from ``start`` = (x, y, yaw) to ``goal_xy`` with the robot's
     oriented footprint. Bad input raises: ValueError for a start or goal outside the map or not
     finite, infinite costs (NaN = unknown is fine), unset robot fields; KeyError for a missing layer.
@@ -154,7 +156,8 @@ def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: t
     circumscribed circle) are ground it stands on, planned as known cells of ``unknown_cost``; a
     LIDAR on the robot cannot see the ground below itself (about 2.5 m around a 1 m high Ouster), and
     without this every plan from the robot's own position would be blocked by unknown ground. A
-    lethal cell under the robot still blocks the start.
+    lethal cell under the robot still blocks the start. ``explain``: for goal_enclosed, tell walls
+    from unseen ground (``explain_enclosed``, one more search).
     """
     if len(start) != 3:
         raise ValueError(f"start must be (x, y, yaw), got {tuple(start)!r}")
@@ -171,9 +174,29 @@ def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: t
         planned_on, planned_layer = _with_ground_under_robot(grid, layer, start, config)
     result = planner.plan(planned_on, planned_layer, start, goal, goal_yaw=goal_yaw)
     poses = np.asarray(result.poses, dtype=np.float64)
-    return PlanOutcome(status=result.status, message=result.message, block_reason=result.block_reason, poses=poses,
-                       cells=_cells_of(grid, poses), direction=np.asarray(result.direction),
-                       length=float(result.length), cost=float(result.cost), expansions=int(result.expansions))
+    outcome = PlanOutcome(status=result.status, message=result.message, block_reason=result.block_reason,
+                          poses=poses, cells=_cells_of(grid, poses), direction=np.asarray(result.direction),
+                          length=float(result.length), cost=float(result.cost), expansions=int(result.expansions))
+    if explain and outcome.status == "goal_enclosed":
+        explain_enclosed(outcome, planned_on, planned_layer, start, goal, config, goal_yaw)
+    return outcome
+
+
+def explain_enclosed(outcome: PlanOutcome, grid, layer: str, start, goal, config: PlannerConfig,
+                     goal_yaw: Optional[float] = None) -> PlanOutcome:
+    """For a goal_enclosed ``outcome``: search again with unknown ground allowed (cost policy,
+    any unknown share); when that finds a way, unseen ground closes it, not obstacles, and the
+    outcome's message and block_reason say so (``outcome`` is changed and returned)."""
+    relaxed = config.model_copy(update={"unknown": "cost", "max_unknown_fraction": 1.0})
+    retry = lattice_planner(relaxed).plan(grid, layer, tuple(start), tuple(goal), goal_yaw=goal_yaw)
+    if retry.status != "goal_enclosed":
+        unknown_lethal = config.unknown == "lethal"
+        outcome.block_reason = "unknown_cell" if unknown_lethal else "unknown_fraction"
+        rule = ("unknown cells are lethal (unknown: lethal)" if unknown_lethal else
+                f"a pose may see at most {config.max_unknown_fraction:g} of its cells unknown")
+        outcome.message = (f"no path: unseen ground, not obstacles, cuts the start off from the goal ({rule}); "
+                           "with unknown ground allowed the planner finds a way (drive on so the LIDAR sees it)")
+    return outcome
 
 
 def _with_ground_under_robot(grid, layer: str, start, config: PlannerConfig):

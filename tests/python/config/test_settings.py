@@ -25,12 +25,14 @@ def test_dump_loads_back_equal(tmp_path):
 
 
 def test_planner_footprint_comes_from_the_robot():
-    # the warthog's 1.52 x 1.38 m has a circumscribed radius of 1.027 m, rounded up to 1.05 m
-    assert load_pipeline_config(use_environment=False).planner.footprint_radius == 1.05
+    # the planner searches with the robot's rectangle itself (no disc), and its turning radius
+    warthog = load_pipeline_config(use_environment=False).planner
+    assert (warthog.footprint_length, warthog.footprint_width, warthog.min_turning_radius) == (1.52, 1.38, 1.0)
     small = load_pipeline_config(overrides={"robot": "small_wheeled"}, use_environment=False)
-    assert small.planner.footprint_radius == 0.35  # 0.51 x 0.43 m: 0.334 m
-    explicit = load_pipeline_config(overrides={"planner": {"footprint_radius": 0.8}}, use_environment=False)
-    assert explicit.planner.footprint_radius == 0.8
+    assert (small.planner.footprint_length, small.planner.footprint_width) == (0.51, 0.43)
+    assert small.planner.min_turning_radius == 0.5 and small.planner.in_place_rotation is True
+    explicit = load_pipeline_config(overrides={"planner": {"footprint_width": 0.8}}, use_environment=False)
+    assert (explicit.planner.footprint_length, explicit.planner.footprint_width) == (1.52, 0.8)
 
 
 @pytest.mark.parametrize("section", [{"mapper": {"resolutoin": 0.2}}, {"geometry": {"critical_slop": 0.3}},

@@ -63,6 +63,22 @@ def test_planned_path_never_crosses_true_lethal(drive, drive_result):
     assert ahead > 10.0
 
 
+def test_plan_from_the_robots_own_cell(drive_result):
+    """The robot stands on ground its LIDAR cannot see below itself; planning from its own pose must
+    work as well as from a point 2 m away (it once failed with a bare "no drivable path")."""
+    from hybridtrav.planning.planner import plan_on_grid
+
+    config, summary = drive_result
+    grid = summary.last.grid
+    x, y, yaw = summary.last.robot_pose()
+    goal = (x + 6.0 * np.cos(yaw), y + 6.0 * np.sin(yaw))
+    own = plan_on_grid(grid, "fused_cost", (x, y, yaw), goal, config.planner)
+    assert own.ok, own.message
+    assert np.hypot(*(own.positions[0] - (x, y))) <= grid.resolution  # starts at the robot's cell
+    back = (x - 2.0 * np.cos(yaw), y - 2.0 * np.sin(yaw), yaw)
+    assert plan_on_grid(grid, "fused_cost", back, goal, config.planner).ok
+
+
 def test_elevation_close_to_true_height(drive, drive_result):
     _, summary = drive_result
     grid = summary.last.grid
