@@ -181,7 +181,19 @@ class RosbagSequence:
             pose_covariance=self._covariance(plan.stamp),
             camera=camera,
             index=index,
+            T_body_lidar=self._body_lidar(plan.stamp),
         )
+
+    def _body_lidar(self, stamp: float) -> np.ndarray | None:
+        """T_body_lidar when the pose names a body frame other than the LIDAR's (the robot's heading
+        then follows the body, planning/heading.py); None otherwise (the camera's direction is used)."""
+        c = self._contents
+        if not c.pose_child or c.pose_child == self.lidar_frame:
+            return None
+        try:
+            return c.buffer.lookup(c.pose_child, self.lidar_frame, stamp)
+        except TransformError:
+            return None
 
     def _camera(self, image_message: Any, stamp: float) -> CameraCalibration | None:
         intrinsics = self._contents.camera_at(stamp)
