@@ -122,7 +122,7 @@ def plan_ahead(last: PipelineResult, config: PipelineConfig, goal_distance: floa
 
     goal, outcome = goal_ahead(last.grid, last.robot_pose(), goal_distance, config.planner)
     if not outcome.ok:
-        log.warning("no path planned: %s", outcome.message)
+        log.info("no path planned: %s", outcome.message)  # the caller reports it (cli: PlanOutcome.summary)
     return outcome, goal
 
 

@@ -30,6 +30,7 @@ def test_plan_never_crosses_true_lethal_or_says_why(seed, tmp_path):
     summary = run_frames(Rellis3DSequence(folder), Pipeline(config))
     assert summary.frames == 30
     path, goal = plan_ahead(summary.last, config, 15.0)
+    print(f"world {seed}: {path.summary()}")  # shown with pytest -s: the per-world figure for the report
     if path.ok:
         assert path_crosses_lethal(path.positions, GroundTruth.load(folder / "ground_truth.npz")) == 0
         fused = np.array(summary.last.grid["fused_cost"])
