@@ -58,7 +58,8 @@ def test_run_writes_every_output(small_sequence, tmp_path):
     assert result.exit_code in (0, 1), result.output  # 1 = no path, with the planner's reason
     if result.exit_code == 1:
         assert "no drivable path" in result.output
-        assert any(why in result.output for why in ("blocked", "walled off", "budget"))
+        # after 3 frames the ground around the robot is still unseen (the LIDAR's blind circle): said so
+        assert any(why in result.output for why in ("blocked", "walled off", "unseen ground", "budget"))
     else:
         assert "path:" in result.output
     assert (tmp_path / "plan.png").is_file()
