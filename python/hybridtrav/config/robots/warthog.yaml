@@ -27,6 +27,8 @@ geometric:
                               # float-rounding accident (0.2f > 0.2) fixed in geometric_cost
   step_count_ratio: 1.0       # count cells whose first-window step exceeds h_crit (as traversability_estimation)
   min_valid_fraction: 0.5
+min_turning_radius: 1.0     # m: skid-steer, it can also turn on the spot; the arcs the lattice planner drives
+turn_in_place: true
 footprint:
   shape: rectangle
   length: 1.52
