@@ -59,7 +59,7 @@ void bind_semantic_projector(py::module_& m) {
                                   "C++ cells-to-pixels projector; use hybridtrav.SemanticProjector instead.")
         .def(py::init([](const PinholeCamera& camera, const py::object& cost_by_class, const py::object& no_update,
                          const std::string& elevation_layer, double min_depth, bool occlusion, double depth_margin,
-                         double min_grazing_sine, double evidence_decay) {
+                         double min_grazing_sine, double evidence_decay, bool class_counts) {
                  auto costs = require_array<float>(cost_by_class, "cost_by_class", {256});
                  auto skip = require_array<bool>(no_update, "no_update", {256});
                  std::array<float, 256> cost_table{};
@@ -73,17 +73,30 @@ void bind_semantic_projector(py::module_& m) {
                  config.depth_margin = depth_margin;
                  config.min_grazing_sine = min_grazing_sine;
                  config.evidence_decay = evidence_decay;
+                 config.class_counts = class_counts;
                  return SemanticProjector(camera, cost_table, skip_table, config);
              }),
              py::arg("camera"), py::arg("cost_by_class"), py::arg("no_update"), py::kw_only(),
              py::arg("elevation_layer") = "elevation", py::arg("min_depth") = 0.3, py::arg("occlusion") = true,
-             py::arg("depth_margin") = 0.1, py::arg("min_grazing_sine") = 0.05, py::arg("evidence_decay") = 0.9)
+             py::arg("depth_margin") = 0.1, py::arg("min_grazing_sine") = 0.05, py::arg("evidence_decay") = 0.9,
+             py::arg("class_counts") = false)
         .def("update", [](SemanticProjector& p, GridMap& map, const py::object& class_mask, const py::object& T_camera_map) {
             auto mask = require_array<std::uint8_t>(class_mask, "class_mask", {-1, -1});
             const Eigen::Isometry3d T = rigid_transform(T_camera_map, "T_camera_map");
             py::gil_scoped_release release;
             return p.update(map, mask.data(), static_cast<int>(mask.shape(1)), static_cast<int>(mask.shape(0)), T);
         }, py::arg("grid_map"), py::arg("class_mask"), py::arg("T_camera_map"))
+        .def("update_probabilities", [](SemanticProjector& p, GridMap& map, const py::object& probabilities,
+                                        const std::vector<int>& channel_ids, const py::object& T_camera_map) {
+            auto probs = require_array<float>(probabilities, "probabilities", {-1, -1, static_cast<py::ssize_t>(channel_ids.size())});
+            const Eigen::Isometry3d T = rigid_transform(T_camera_map, "T_camera_map");
+            py::gil_scoped_release release;
+            return p.update_probabilities(map, probs.data(), static_cast<int>(probs.shape(1)),
+                                          static_cast<int>(probs.shape(0)), channel_ids, T);
+        }, py::arg("grid_map"), py::arg("probabilities"), py::arg("channel_ids"), py::arg("T_camera_map"),
+           "(H, W, K) float32 class probabilities, channel j = raw id channel_ids[j]; see semantic_projector.hpp.")
+        .def_property_readonly("counted_classes", &SemanticProjector::counted_classes)
+        .def_property_readonly("count_layers", &SemanticProjector::count_layers)
         .def_property_readonly("camera", &SemanticProjector::camera)
         .def_property_readonly("depth_buffer", [](const SemanticProjector& p) {
             const DepthBuffer& d = p.depth_buffer();

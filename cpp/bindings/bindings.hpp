@@ -10,5 +10,6 @@ void bind_semantic_projector(pybind11::module_& m);
 void bind_elevation_mapper(pybind11::module_& m);
 void bind_geometry(pybind11::module_& m);
 void bind_global_map(pybind11::module_& m);
+void bind_risk(pybind11::module_& m);
 
 }  // namespace hybridtrav::bindings

@@ -10,4 +10,5 @@ PYBIND11_MODULE(_core, m) {
     hybridtrav::bindings::bind_elevation_mapper(m);
     hybridtrav::bindings::bind_geometry(m);
     hybridtrav::bindings::bind_global_map(m);
+    hybridtrav::bindings::bind_risk(m);
 }

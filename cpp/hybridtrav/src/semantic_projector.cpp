@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "hybridtrav/class_counts.hpp"
 #include "hybridtrav/class_fusion.hpp"
 
 namespace hybridtrav {
@@ -58,6 +59,30 @@ SemanticProjector::SemanticProjector(const PinholeCamera& camera, const std::arr
                 "class id " + std::to_string(id) + " has a cost and is also marked no-update; choose one");
         accepted_[static_cast<std::size_t>(id)] = skip || !std::isnan(cost);
     }
+    count_index_.fill(-1);
+    if (config_.class_counts) {
+        for (int id = 0; id < 256; ++id) {
+            if (std::isnan(cost_by_class_[static_cast<std::size_t>(id)])) continue;
+            count_index_[static_cast<std::size_t>(id)] = static_cast<int>(counted_ids_.size());
+            counted_ids_.push_back(id);
+        }
+    }
+}
+
+std::vector<std::string> SemanticProjector::count_layers() const {
+    std::vector<std::string> names;
+    for (int id : counted_ids_) names.push_back(class_count_layer(id));
+    return names;
+}
+
+void SemanticProjector::prepare_layers(GridMap& map, const Eigen::Isometry3d& T_camera_map) const {
+    if (!map.has_layer(config_.elevation_layer)) {
+        std::string known;
+        for (const auto& name : map.layer_names()) known += (known.empty() ? "'" : ", '") + name + "'";
+        throw std::invalid_argument("the map has no elevation layer '" + config_.elevation_layer + "'; layers are [" +
+                                    known + "]");
+    }
+    require(T_camera_map.matrix().allFinite(), "T_camera_map must be finite");
 }
 
 void SemanticProjector::check_mask(const std::uint8_t* class_mask, int mask_width, int mask_height) const {
@@ -166,16 +191,15 @@ void SemanticProjector::collect_and_render(const GridMap& map, const Eigen::Isom
 
 ProjectionStats SemanticProjector::update(GridMap& map, const std::uint8_t* class_mask, int mask_width,
                                           int mask_height, const Eigen::Isometry3d& T_camera_map) {
-    if (!map.has_layer(config_.elevation_layer)) {
-        std::string known;
-        for (const auto& name : map.layer_names()) known += (known.empty() ? "'" : ", '") + name + "'";
-        throw std::invalid_argument("the map has no elevation layer '" + config_.elevation_layer + "'; layers are [" +
-                                    known + "]");
-    }
-    require(T_camera_map.matrix().allFinite(), "T_camera_map must be finite");
+    prepare_layers(map, T_camera_map);
     check_mask(class_mask, mask_width, mask_height);
     for (const auto& name : output_layers()) {
         if (!map.has_layer(name)) map.add_layer(name);
+    }
+    std::vector<float*> counts;
+    for (const auto& name : count_layers()) {
+        if (!map.has_layer(name)) map.add_layer(name);
+        counts.push_back(map.raw_data(name));
     }
 
     ProjectionStats stats;
@@ -209,6 +233,12 @@ ProjectionStats SemanticProjector::update(GridMap& map, const std::uint8_t* clas
         total[i] = e.total;
         confidence[i] = e.confidence();
         cost[i] = cost_by_class_[static_cast<std::size_t>(e.best_class)];
+        if (!counts.empty()) {  // one-hot observation: decay every count, the observed class gains 1
+            const int observed = count_index_[id];
+            for (std::size_t k = 0; k < counts.size(); ++k) {
+                counts[k][i] = decayed_count(counts[k][i], decay, static_cast<int>(k) == observed ? 1.0f : 0.0f);
+            }
+        }
         ++stats.updated;
     }
     return stats;

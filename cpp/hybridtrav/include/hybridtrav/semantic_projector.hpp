@@ -31,6 +31,7 @@ struct SemanticProjectorConfig {
     double depth_margin = 0.1;     ///< m; absolute slack of the occlusion test
     double min_grazing_sine = 0.05;  ///< floor of sin(angle between view ray and ground) in the slack
     double evidence_decay = 0.9;   ///< per-observation decay of the class evidence, in (0, 1]
+    bool class_counts = false;     ///< also keep decayed per-class counts (class_counts.hpp), for risk fusion
 
     /// Throws std::invalid_argument naming the first bad field.
     void validate() const;
@@ -61,6 +62,21 @@ public:
     ProjectionStats update(GridMap& map, const std::uint8_t* class_mask, int mask_width, int mask_height,
                            const Eigen::Isometry3d& T_camera_map);
 
+    /// As `update`, from per-pixel class probabilities: `probabilities` is row-major (height, width,
+    /// channels) float32, channel j the probability of raw class `channel_ids[j]`; every pixel's
+    /// channels must be finite, in [0, 1] and sum to 1 within 1e-3. A cell whose pixel's most probable
+    /// channel is a no-update class is not updated; otherwise the counted classes' probabilities,
+    /// renormalised to sum to 1, are added to its counts, and semantic_class / _confidence / _cost /
+    /// the evidence layers are derived from the counts (class = largest count, confidence = its share).
+    /// Requires `class_counts`. Throws std::invalid_argument naming the first bad pixel or channel.
+    ProjectionStats update_probabilities(GridMap& map, const float* probabilities, int mask_width, int mask_height,
+                                         const std::vector<int>& channel_ids, const Eigen::Isometry3d& T_camera_map);
+
+    /// Raw ids of the counted classes (those with a cost), ascending; empty without `class_counts`.
+    const std::vector<int>& counted_classes() const { return counted_ids_; }
+    /// Names of their count layers (`semantic_count_<id>`), in the same order.
+    std::vector<std::string> count_layers() const;
+
     const PinholeCamera& camera() const { return camera_; }
     const SemanticProjectorConfig& config() const { return config_; }
     /// The z-buffer of the last update (row-major, camera-z metres, +inf where no cell was rendered).
@@ -76,6 +92,7 @@ private:
         float slack;         ///< how far behind the z-buffer it may lie and still count as visible
     };
 
+    void prepare_layers(GridMap& map, const Eigen::Isometry3d& T_camera_map) const;
     void check_mask(const std::uint8_t* class_mask, int mask_width, int mask_height) const;
     void collect_and_render(const GridMap& map, const Eigen::Isometry3d& T_camera_map, ProjectionStats& stats);
 
@@ -86,6 +103,8 @@ private:
     SemanticProjectorConfig config_;
     DepthBuffer depth_;
     std::vector<Candidate> candidates_;  // reused between updates
+    std::vector<int> counted_ids_;       // raw ids with a count layer (class_counts)
+    std::array<int, 256> count_index_;   // raw id -> index into counted_ids_, -1 when not counted
 };
 
 }  // namespace hybridtrav

@@ -1,0 +1,165 @@
+#include "hybridtrav/risk_fusion.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "hybridtrav/class_counts.hpp"
+
+namespace hybridtrav {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+void require(bool ok, const std::string& message) {
+    if (!ok) throw std::invalid_argument(message);
+}
+
+// Storage offset of (row, col) = rows[row] + cols[col], for any circular-buffer state of `map`.
+struct Offsets {
+    std::vector<std::ptrdiff_t> rows, cols;
+    explicit Offsets(const GridMap& map) : rows(static_cast<std::size_t>(map.rows())), cols(static_cast<std::size_t>(map.cols())) {
+        const auto origin = static_cast<std::ptrdiff_t>(map.storage_offset({0, 0}));
+        for (int r = 0; r < map.rows(); ++r) rows[static_cast<std::size_t>(r)] = static_cast<std::ptrdiff_t>(map.storage_offset({r, 0}));
+        for (int c = 0; c < map.cols(); ++c) {
+            cols[static_cast<std::size_t>(c)] = static_cast<std::ptrdiff_t>(map.storage_offset({0, c})) - origin;
+        }
+    }
+};
+
+const float* read(const GridMap& map, const char* name, const char* which) {
+    require(map.has_layer(name), std::string("risk fusion needs the layer '") + name + "' in the " + which +
+                                     " (compute the geometric uncertainty first)");
+    return map.raw_data(name);
+}
+
+}  // namespace
+
+void RiskFusionConfig::validate() const {
+    const std::size_t k = class_ids.size();
+    require(k > 0, "RiskFusionConfig.class_ids must not be empty");
+    require(class_costs.size() == k && prior.size() == k,
+            "RiskFusionConfig: class_ids, class_costs and prior must have the same length");
+    double sum = 0.0;
+    for (std::size_t i = 0; i < k; ++i) {
+        require(class_costs[i] >= 0.0 && class_costs[i] <= 1.0,
+                "RiskFusionConfig.class_costs must lie in [0, 1], class " + std::to_string(class_ids[i]) + " has " +
+                    std::to_string(class_costs[i]));
+        require(prior[i] >= 0.0 && std::isfinite(prior[i]),
+                "RiskFusionConfig.prior must be finite and >= 0, class " + std::to_string(class_ids[i]) + " has " +
+                    std::to_string(prior[i]));
+        sum += prior[i];
+    }
+    require(std::abs(sum - 1.0) <= 1e-6, "RiskFusionConfig.prior must sum to 1, it sums to " + std::to_string(sum));
+    require(std::isfinite(prior_strength) && prior_strength > 0.0,
+            "RiskFusionConfig.prior_strength must be > 0, got " + std::to_string(prior_strength));
+    require(cvar_alpha > 0.0 && cvar_alpha < 1.0,
+            "RiskFusionConfig.cvar_alpha must lie in (0, 1), got " + std::to_string(cvar_alpha));
+    require(semantic_weight >= 0.0 && semantic_weight <= 1.0,
+            "RiskFusionConfig.semantic_weight must lie in [0, 1], got " + std::to_string(semantic_weight));
+    require(lethal > 0.0 && lethal <= 1.0, "RiskFusionConfig.lethal must lie in (0, 1], got " + std::to_string(lethal));
+}
+
+void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig& config) {
+    config.validate();
+    const GridGeometry& g = map.geometry();
+    const GridGeometry& ge = evidence.geometry();
+    require(g.rows == ge.rows && g.cols == ge.cols && g.resolution == ge.resolution && g.origin.x == ge.origin.x &&
+                g.origin.y == ge.origin.y,
+            "risk fusion: the evidence map must have the map's size, resolution and position (move it first)");
+    const float* elevation = read(map, "elevation", "map");
+    const float* p_geo = read(map, "geometric_lethal_probability", "map");
+    const float* safe = read(map, "geometric_safe_cost", "map");
+    const std::size_t k_count = config.class_ids.size();
+    std::vector<const float*> counts(k_count, nullptr);  // nullptr: no count layer, never observed
+    for (std::size_t k = 0; k < k_count; ++k) {
+        const std::string name = class_count_layer(config.class_ids[k]);
+        if (evidence.has_layer(name)) counts[k] = evidence.raw_data(name);
+    }
+    for (const char* name : {kTraversableProbability, kExpectedCost, kRiskCost, kSemanticExpectedCost, kSemanticCostStd}) {
+        if (!map.has_layer(name)) map.add_layer(name);
+    }
+    float* traversable = map.raw_data(kTraversableProbability);
+    float* expected = map.raw_data(kExpectedCost);
+    float* risk = map.raw_data(kRiskCost);
+    float* sem_mean = map.raw_data(kSemanticExpectedCost);
+    float* sem_std = map.raw_data(kSemanticCostStd);
+
+    // Non-lethal classes, most expensive first: the CVaR's visiting order after the lethal mass.
+    std::vector<float> cost(k_count), prior(k_count);
+    std::vector<bool> lethal(k_count);
+    std::vector<std::size_t> safe_order;
+    for (std::size_t k = 0; k < k_count; ++k) {
+        cost[k] = static_cast<float>(config.class_costs[k]);
+        prior[k] = static_cast<float>(config.prior[k]);
+        lethal[k] = config.class_costs[k] >= config.lethal;
+        if (!lethal[k]) safe_order.push_back(k);
+    }
+    std::stable_sort(safe_order.begin(), safe_order.end(), [&](std::size_t i, std::size_t j) { return cost[i] > cost[j]; });
+    const auto s0 = static_cast<float>(config.prior_strength);
+    const auto tail = static_cast<float>(1.0 - config.cvar_alpha);
+    const auto a = static_cast<float>(config.semantic_weight);
+    std::vector<float> p(k_count);
+
+    const Offsets om(map), oe(evidence);
+    for (int r = 0; r < g.rows; ++r) {
+        for (int c = 0; c < g.cols; ++c) {
+            const std::ptrdiff_t i = om.rows[static_cast<std::size_t>(r)] + om.cols[static_cast<std::size_t>(c)];
+            const std::ptrdiff_t j = oe.rows[static_cast<std::size_t>(r)] + oe.cols[static_cast<std::size_t>(c)];
+            float total = 0.0f;
+            for (std::size_t k = 0; k < k_count; ++k) {
+                const float v = counts[k] ? counts[k][j] : 0.0f;
+                p[k] = v == v ? v : 0.0f;
+                total += p[k];
+            }
+            float pg = p_geo[i], gsafe = safe[i];
+            const bool seen = total > 0.0f;
+            bool geo_known = std::isfinite(pg) && (pg == 1.0f || std::isfinite(gsafe));
+            if (!std::isfinite(elevation[i]) || (!geo_known && !seen)) {
+                traversable[i] = expected[i] = risk[i] = sem_mean[i] = sem_std[i] = kNaN;
+                continue;
+            }
+            const float norm = 1.0f / (total + s0);
+            float lethal_mass = 0.0f, mean = 0.0f, second = 0.0f;
+            for (std::size_t k = 0; k < k_count; ++k) {
+                p[k] = seen ? (p[k] + s0 * prior[k]) * norm : prior[k];
+                if (lethal[k]) lethal_mass += p[k];
+                mean += p[k] * cost[k];
+                second += p[k] * cost[k] * cost[k];
+            }
+            sem_mean[i] = mean;
+            sem_std[i] = std::sqrt(std::max(second - mean * mean, 0.0f));
+            float wa = a, wb = 1.0f - a;
+            if (!geo_known) {  // camera only: the class cost alone (eq. 5's use_known)
+                pg = 0.0f;
+                wa = 1.0f;
+                wb = 0.0f;
+            }
+            if (!std::isfinite(gsafe)) gsafe = 0.0f;  // only when pg == 1: no safe mass left
+            const float safe_scale = 1.0f - pg;
+            const float lethal_total = pg + safe_scale * lethal_mass;
+            float mean_cost = lethal_total;
+            float taken = std::min(lethal_total, tail);
+            float tail_cost = taken;
+            for (std::size_t k : safe_order) {
+                const float mass = safe_scale * p[k];
+                const float atom = wa * cost[k] + wb * gsafe;
+                mean_cost += mass * atom;
+                const float t = std::min(mass, tail - taken);
+                if (t > 0.0f) {
+                    tail_cost += t * atom;
+                    taken += t;
+                }
+            }
+            traversable[i] = 1.0f - lethal_total;
+            expected[i] = std::min(mean_cost, 1.0f);
+            risk[i] = std::min(tail_cost / std::max(taken, 1e-12f), 1.0f);
+        }
+    }
+}
+
+}  // namespace hybridtrav
