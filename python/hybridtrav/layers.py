@@ -28,3 +28,27 @@ SEMANTIC_MAP_LAYERS = (SEMANTIC_CLASS, SEMANTIC_CONFIDENCE, SEMANTIC_COST)
 
 # the fused cost t_f (eq. 5 of the seed paper), what the planner and the outputs use
 FUSED_COST = "fused_cost"
+
+# risk-aware traversability (issue 15; docs/risk.md): geometric exceedance probabilities
+# (geometry/uncertainty.py, C++ geometric_uncertainty.hpp) and the fused cost distribution
+# (semantics/risk.py, C++ risk_fusion.hpp)
+SLOPE_EXCEED_PROBABILITY = "slope_exceed_probability"
+ROUGHNESS_EXCEED_PROBABILITY = "roughness_exceed_probability"
+STEP_EXCEED_PROBABILITY = "step_exceed_probability"
+GEOMETRIC_LETHAL_PROBABILITY = "geometric_lethal_probability"
+GEOMETRIC_SAFE_COST = "geometric_safe_cost"
+SEMANTIC_EXPECTED_COST = "semantic_expected_cost"
+SEMANTIC_COST_STD = "semantic_cost_std"
+TRAVERSABLE_PROBABILITY = "traversable_probability"
+EXPECTED_COST = "expected_cost"
+RISK_COST = "risk_cost"
+GEOMETRIC_UNCERTAINTY_LAYERS = (SLOPE_EXCEED_PROBABILITY, ROUGHNESS_EXCEED_PROBABILITY, STEP_EXCEED_PROBABILITY,
+                                GEOMETRIC_LETHAL_PROBABILITY, GEOMETRIC_SAFE_COST)
+RISK_LAYERS = (TRAVERSABLE_PROBABILITY, EXPECTED_COST, RISK_COST, SEMANTIC_EXPECTED_COST, SEMANTIC_COST_STD)
+# the projector's decayed per-class counts (Dirichlet pseudo-counts), one layer per raw id with a cost
+SEMANTIC_COUNT_PREFIX = "semantic_count_"
+
+
+def semantic_count_layer(raw_id: int) -> str:
+    """The count layer of raw class ``raw_id`` (``semantic_count_<id>``)."""
+    return f"{SEMANTIC_COUNT_PREFIX}{int(raw_id)}"

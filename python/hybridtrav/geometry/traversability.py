@@ -103,3 +103,25 @@ class GeometricTraversability:
             raise TypeError(f"grid_map must be a hybridtrav.GridMap, got {type(grid_map).__name__}")
         _core.compute_geometric_traversability(grid_map, self._core_config, elevation_layer)
         return grid_map
+
+    def compute_uncertainty(self, grid_map: Any, bounds_sigma_factor: float = 2.0) -> Any:
+        """Add the exceedance probabilities of slope, roughness and step, ``geometric_lethal_probability``
+        and ``geometric_safe_cost`` (C++ geometric_uncertainty.hpp; docs/risk.md).
+
+        Needs ``compute`` first and the mapper's ``variance``, ``lower_bound`` and ``upper_bound``
+        layers (KeyError naming a missing one); ``bounds_sigma_factor`` is the mapper's
+        ``bounds.sigma_factor`` (bounds = elevation -/+ s sigma). Returns the same map.
+        """
+        from hybridtrav import _core
+        from hybridtrav.layers import LOWER_BOUND, ROUGHNESS, SLOPE, STEP_HEIGHT, UPPER_BOUND, VARIANCE
+
+        if not isinstance(grid_map, _core.GridMap):
+            raise TypeError(f"grid_map must be a hybridtrav.GridMap, got {type(grid_map).__name__}")
+        for name in (SLOPE, ROUGHNESS, STEP_HEIGHT, VARIANCE, LOWER_BOUND, UPPER_BOUND):
+            if name not in grid_map:
+                raise KeyError(f"geometric uncertainty needs the layer {name!r} (run compute() on a mapper snapshot "
+                               f"first); the map has {list(grid_map.layers)}")
+        if not (math.isfinite(bounds_sigma_factor) and bounds_sigma_factor > 0):
+            raise ValueError(f"bounds_sigma_factor must be > 0, got {bounds_sigma_factor}")
+        _core.compute_geometric_uncertainty(grid_map, self._core_config, float(bounds_sigma_factor))
+        return grid_map

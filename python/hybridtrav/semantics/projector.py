@@ -39,6 +39,7 @@ class SemanticProjectorConfig(BaseModel):
     depth_margin: float = Field(0.1, ge=0)
     min_grazing_sine: float = Field(0.05, gt=0, le=1)
     evidence_decay: float = Field(0.9, gt=0, le=1)
+    class_counts: bool = Field(False, description="keep decayed per-class counts (risk fusion needs them)")
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> "SemanticProjectorConfig":
@@ -128,9 +129,42 @@ class SemanticProjector:
             )
         return self._core.update(grid_map, ids, np.asarray(T_camera_map, dtype=np.float64))
 
-    def project_into(self, grid_map: Any, class_mask: Any = None, T_camera_map: Any = None) -> ProjectionStats | None:
-        """Fuse ``class_mask`` (when given) into the evidence kept across frames, and write ``map_layers``
-        into ``grid_map``.
+    @property
+    def counted_classes(self) -> list[int]:
+        """Raw ids with a count layer (ascending; empty unless ``config.class_counts``)."""
+        return list(self._core.counted_classes)
+
+    @property
+    def count_layers(self) -> list[str]:
+        """The ``semantic_count_<id>`` layers of ``counted_classes``, in the same order."""
+        return list(self._core.count_layers)
+
+    def update_probabilities(self, grid_map: Any, probabilities: Any, channel_ids: Any, T_camera_map: Any) -> ProjectionStats:
+        """As ``update`` from (H, W, K) float32 class probabilities, channel j = raw id ``channel_ids[j]``
+        (softmax of a network, one-hot of a mask). Needs ``config.class_counts``. Every pixel must hold
+        finite probabilities in [0, 1] summing to 1 (ValueError naming the pixel otherwise); the counts
+        gain the renormalised probabilities of the classes with a cost, and the class layers follow the
+        counts (class = largest count, confidence = its share of all counts)."""
+        if not self.config.class_counts:
+            raise ValueError("update_probabilities needs a projector with class_counts: true (risk fusion mode)")
+        probabilities = np.asarray(probabilities)
+        if probabilities.dtype != np.float32:
+            raise TypeError(f"class probabilities must be float32, got dtype {probabilities.dtype}")
+        channel_ids = [int(i) for i in np.asarray(channel_ids).ravel()]
+        camera = self.camera
+        if probabilities.ndim != 3 or probabilities.shape[:2] != (camera.height, camera.width) \
+                or probabilities.shape[2] != len(channel_ids):
+            raise ValueError(
+                f"class probabilities must be (height, width, channels) = ({camera.height}, {camera.width}, "
+                f"{len(channel_ids)}) for this camera and {len(channel_ids)} channel ids, got {probabilities.shape}"
+            )
+        return self._core.update_probabilities(grid_map, np.ascontiguousarray(probabilities), channel_ids,
+                                               np.asarray(T_camera_map, dtype=np.float64))
+
+    def project_into(self, grid_map: Any, class_mask: Any = None, T_camera_map: Any = None, *,
+                     probabilities: Any = None, channel_ids: Any = None) -> ProjectionStats | None:
+        """Fuse ``class_mask`` or ``probabilities`` (with their ``channel_ids``; when given) into the
+        evidence kept across frames, and write ``map_layers`` into ``grid_map``.
 
         The evidence lives on the projector's own grid, moved with ``grid_map`` and given its elevation;
         hand it to a projector for another camera with ``other.evidence = self.evidence``.
@@ -140,7 +174,10 @@ class SemanticProjector:
         if layer not in self.evidence:
             self.evidence.add_layer(layer)
         self.evidence[layer] = grid_map[layer]
-        stats = None if class_mask is None else self.update(self.evidence, class_mask, T_camera_map)
+        if probabilities is not None:
+            stats = self.update_probabilities(self.evidence, probabilities, channel_ids, T_camera_map)
+        else:
+            stats = None if class_mask is None else self.update(self.evidence, class_mask, T_camera_map)
         for name in self.map_layers:
             if name not in grid_map:
                 grid_map.add_layer(name)
