@@ -49,11 +49,16 @@ class SegmentationSettings(_Section):
 
 
 class FusionSettings(_Section):
-    """Eq. 5 weights and the policy where only one of the two costs is known (see fusion.py)."""
+    """Eq. 5 weights and the policy where only one of the two costs is known (see fusion.py); with
+    ``mode: risk`` also the risk layers (semantics/risk.py, docs/risk.md): CVaR level, class prior."""
 
     alpha: float = Field(0.5, ge=0.0)
     beta: float = Field(0.5, ge=0.0)
     one_known: Literal["use_known", "unknown"] = "use_known"
+    mode: Literal["eq5", "risk"] = Field("eq5", description="eq5: fused_cost only; risk: also the risk layers")
+    cvar_alpha: float = Field(0.9, gt=0.0, lt=1.0, description="risk_cost = CVaR at this level, in (0, 1)")
+    prior: Optional[str] = Field(None, description="class prior YAML; None = the training worlds' frequencies")
+    prior_strength: float = Field(1.0, gt=0.0, description="pseudo-observations the prior is worth")
 
     @model_validator(mode="after")
     def _some_weight(self) -> "FusionSettings":

@@ -55,13 +55,26 @@ def make_segmenter(config: PipelineConfig):
     return TorchScriptSegmenter(path, device=settings.device)
 
 
-def make_projector(config: PipelineConfig, camera: CameraCalibration):
-    """A SemanticProjector for ``camera`` scaled to the segmentation mask size."""
+def make_projector(config: PipelineConfig, camera: CameraCalibration, size: tuple[int, int] | None = None):
+    """A SemanticProjector for ``camera`` scaled to the segmentation mask size (or to ``size`` = (w, h),
+    the class probabilities' resolution); it keeps class counts in the ``risk`` fusion mode."""
     from hybridtrav import PinholeCamera
     from hybridtrav.semantics.projector import SemanticProjector
 
-    width, height = config.segmentation.mask_size
+    width, height = size or config.segmentation.mask_size
     pinhole = PinholeCamera(camera.K, camera.width, camera.height, camera.distortion)
     if (camera.width, camera.height) != (width, height):
         pinhole = pinhole.scaled(width, height)
-    return SemanticProjector(pinhole, cost_table=config.semantic_costs, config=config.projection)
+    projection = config.projection
+    if config.fusion.mode == "risk" and not projection.class_counts:
+        projection = projection.model_copy(update={"class_counts": True})
+    return SemanticProjector(pinhole, cost_table=config.semantic_costs, config=projection)
+
+
+def make_risk_fusion(config: PipelineConfig):
+    """The RiskFusion of the ``fusion`` section (mode ``risk``): CVaR level, class prior, eq. 5 weights."""
+    from hybridtrav.semantics.risk import RiskFusion
+
+    fusion = config.fusion
+    return RiskFusion(config.semantic_costs, fusion.prior, prior_strength=fusion.prior_strength,
+                      cvar_alpha=fusion.cvar_alpha, alpha=fusion.alpha, beta=fusion.beta)

@@ -40,6 +40,8 @@ class SemanticObservation:
     T_camera_map: np.ndarray
     camera: CameraCalibration
     stamp: float
+    probabilities: Optional[np.ndarray] = None  # (h, w, K) float32 class probabilities (risk mode)
+    channel_ids: tuple = ()                     # raw class id of each probability channel
 
 
 @dataclass
@@ -63,6 +65,16 @@ class Pipeline:
         self.mapper = make_mapper(self.config)
         self.geometry = make_geometry(self.config)
         self.segmenter = segmenter if segmenter is not None else make_segmenter(self.config)
+        self._risk = None
+        if self.config.fusion.mode == "risk":
+            from hybridtrav.pipeline.build import make_risk_fusion
+            from hybridtrav.segmentation.probabilities import has_probabilities
+
+            if not has_probabilities(self.segmenter):
+                raise ValueError(f"fusion.mode 'risk' needs class probabilities, and the segmenter "
+                                 f"{type(self.segmenter).__name__} has no probability output (segment_probabilities); "
+                                 "use fusion.mode eq5 or a segmenter with one")
+            self._risk = make_risk_fusion(self.config)
         self._projector = None  # owns the per-cell class evidence across frames
         self._projector_key: Optional[tuple] = None
         self._pending: Optional[SemanticObservation] = None
@@ -90,15 +102,22 @@ class Pipeline:
         if frame.image is None or frame.camera is None:
             return None
         size = tuple(self.config.segmentation.mask_size)
+        probabilities, channel_ids = None, ()
         try:
-            mask = self.segmenter.segment(frame.image, output_size=size, labels=frame.labels)
+            if self._risk is not None:
+                result = self.segmenter.segment_probabilities(frame.image, output_size=size, labels=frame.labels)
+                mask = None if result is None else result.mask
+                if result is not None:
+                    probabilities, channel_ids = result.probabilities, result.channel_ids
+            else:
+                mask = self.segmenter.segment(frame.image, output_size=size, labels=frame.labels)
         except ValueError as error:
             raise ValueError(f"frame {frame.index}: {error}") from None
         if mask is None:
             return None
         T_camera_map = frame.camera.T_camera_lidar @ np.linalg.inv(frame.T_map_lidar)
         observation = SemanticObservation(np.ascontiguousarray(mask, dtype=np.uint8), T_camera_map, frame.camera,
-                                          frame.stamp)
+                                          frame.stamp, probabilities, channel_ids)
         with self._lock:
             self._pending = observation
         return observation
@@ -126,6 +145,9 @@ class Pipeline:
             grid.add_layer(FUSED_COST)
         grid[FUSED_COST] = fuse_costs(grid[SEMANTIC_COST], grid[GEOMETRIC_COST], fusion.alpha, fusion.beta,
                                       one_known=fusion.one_known)
+        if self._risk is not None:  # the risk layers beside eq. 5 (docs/risk.md)
+            self.geometry.compute_uncertainty(grid, self.config.mapper.bounds.sigma_factor)
+            self._risk.compute(grid, self._projector.evidence if self._projector is not None else None)
         timings["fusion"] = time.perf_counter() - t
         timings["generation"] = time.perf_counter() - start
         pose = self.last_pose if self.last_pose is not None else np.eye(4)
@@ -134,7 +156,12 @@ class Pipeline:
 
     def _semantic_layers(self, grid, observation: Optional[SemanticObservation]) -> None:
         """Write the semantic layers: the projector fuses the new mask (if any) into its evidence."""
-        if observation is not None:
+        if observation is not None and observation.probabilities is not None:
+            height, width = observation.probabilities.shape[:2]
+            self._projector_for(observation.camera, (width, height)).project_into(
+                grid, T_camera_map=observation.T_camera_map, probabilities=observation.probabilities,
+                channel_ids=observation.channel_ids)
+        elif observation is not None:
             self._projector_for(observation.camera).project_into(grid, observation.mask, observation.T_camera_map)
         elif self._projector is not None:
             self._projector.project_into(grid)
@@ -143,12 +170,12 @@ class Pipeline:
                 if name not in grid:
                     grid.add_layer(name)
 
-    def _projector_for(self, camera: CameraCalibration):
+    def _projector_for(self, camera: CameraCalibration, size: Optional[tuple[int, int]] = None):
         from hybridtrav.pipeline.build import make_projector
 
-        key = (camera.K.tobytes(), camera.distortion.tobytes(), camera.width, camera.height)
+        key = (camera.K.tobytes(), camera.distortion.tobytes(), camera.width, camera.height, size)
         if key != self._projector_key:
-            projector = make_projector(self.config, camera)
+            projector = make_projector(self.config, camera, size)
             if self._projector is not None:
                 projector.evidence = self._projector.evidence  # the evidence outlives a camera change
             self._projector, self._projector_key = projector, key

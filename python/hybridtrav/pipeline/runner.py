@@ -119,7 +119,7 @@ def plan_ahead(last: PipelineResult, config: PipelineConfig, goal_distance: floa
 
     grid, pose = last.grid, robot_pose_2d(last.T_map_lidar)
     checker = make_footprint_checker(config)
-    ok = footprint_predicate(grid, checker)
+    ok = footprint_predicate(grid, checker, config.planner.cost_layer)
     goal_cell = goal_ahead(grid, pose, goal_distance, config.planner, acceptable=lambda r, c: ok(r, c, pose[2]))
     if goal_cell is None:
         return None, None

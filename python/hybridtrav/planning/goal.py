@@ -12,14 +12,15 @@ from hybridtrav.planning.planner import PlannedPath, PlannerConfig, footprint_co
 
 
 def goal_ahead(grid, pose: tuple[float, float, float], distance: float, config: PlannerConfig,
-               layer: str = FUSED_COST, acceptable: Optional[Callable[[int, int], bool]] = None,
+               layer: Optional[str] = None, acceptable: Optional[Callable[[int, int], bool]] = None,
                tries: int = 400) -> Optional[tuple[int, int]]:
     """The known cell reachable from the robot (8-connected through unblocked cells) nearest to
     ``distance`` metres ahead of ``pose`` = (x, y, yaw); ``acceptable(row, col)`` (e.g. the exact
-    footprint check) must hold too, tried on the ``tries`` nearest candidates."""
+    footprint check) must hold too, tried on the ``tries`` nearest candidates. ``layer`` defaults to
+    ``config.cost_layer``."""
     import cv2
 
-    cost = np.array(grid[layer])
+    cost = np.array(grid[layer or config.cost_layer])
     blocked, _ = footprint_costs(cost, grid.resolution, config)
     if not grid.contains_position(pose[0], pose[1]):
         return None
@@ -53,9 +54,10 @@ def footprint_predicate(grid, footprint_checker, layer: str = FUSED_COST) -> Cal
 
 
 def plan_on_grid(grid, start_xy: tuple[float, float], goal_cell: tuple[int, int], config: PlannerConfig,
-                 footprint_checker=None, layer: str = FUSED_COST) -> Optional[PlannedPath]:
+                 footprint_checker=None, layer: Optional[str] = None) -> Optional[PlannedPath]:
     """A* on ``layer`` of ``grid`` from the cell at ``start_xy`` to ``goal_cell``; every pose of the
     result is re-checked with ``footprint_checker`` (the robot's exact footprint) when given."""
+    layer = layer or config.cost_layer
     start = grid.index_of(*start_xy)
     footprint_ok = footprint_predicate(grid, footprint_checker, layer) if footprint_checker is not None else None
     return plan_path(np.array(grid[layer]), grid.resolution, start, goal_cell, config,

@@ -40,6 +40,7 @@ class PlannerConfig(BaseModel):
     unknown: UnknownPolicy = "cost"
     unknown_cost: float = Field(0.5, ge=0.0, lt=1.0)
     max_unknown_fraction: float = Field(1.0, ge=0.0, le=1.0)
+    cost_layer: str = Field("fused_cost", min_length=1, description="layer planned on (risk_cost in risk mode)")
 
     def radius(self) -> float:
         """The footprint radius in metres; ValueError when it was left to the robot and not filled in."""

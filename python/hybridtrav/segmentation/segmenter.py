@@ -153,6 +153,13 @@ class TorchScriptSegmenter:
             mask = self._module(tensor, out_h, out_w)
         return np.ascontiguousarray(mask.cpu().numpy(), dtype=np.uint8)
 
+    def segment_probabilities(self, image: np.ndarray, output_size: tuple[int, int] | None = None, *,
+                              labels: np.ndarray | None = None):
+        """The mask and the softmax at the network's resolution (segmentation/probabilities.py)."""
+        from hybridtrav.segmentation.probabilities import torchscript_probabilities
+
+        return torchscript_probabilities(self, image, output_size)
+
 
 class OracleSegmenter:
     """Returns ground-truth label images instead of a network's output.
@@ -232,6 +239,14 @@ def _frame_labels(labels: np.ndarray | None, output_size: tuple[int, int] | None
     return np.ascontiguousarray(resized, dtype=np.uint8)
 
 
+    def segment_probabilities(self, image: np.ndarray, output_size: tuple[int, int] | None = None, *,
+                              labels: np.ndarray | None = None):
+        """The label mask with one-hot probabilities (``probabilities=None``, see probabilities.py)."""
+        from hybridtrav.segmentation.probabilities import ClassProbabilities
+
+        return ClassProbabilities(self.segment(image, output_size, labels=labels))
+
+
 class NoSegmenter:
     """The ``none`` segmenter: never a mask, so the map carries geometry only."""
 
@@ -239,4 +254,9 @@ class NoSegmenter:
         self, image: np.ndarray, output_size: tuple[int, int] | None = None, *, labels: np.ndarray | None = None
     ) -> None:
         """No mask (None), whatever the image."""
+        return None
+
+    def segment_probabilities(self, image: np.ndarray, output_size: tuple[int, int] | None = None, *,
+                              labels: np.ndarray | None = None) -> None:
+        """No probabilities either (a geometry-only map: the risk fusion uses the class prior)."""
         return None

@@ -17,12 +17,17 @@ fusion:                   # t_f = alpha t_t + beta t_g (normalised), lethal wher
   alpha: 0.5
   beta: 0.5
   one_known: use_known    # where only one cost is known: use it (use_known) or leave unknown
+  mode: eq5               # eq5: fused_cost only; risk: also traversable_probability, expected_cost, risk_cost
+  cvar_alpha: 0.9         # risk_cost = mean of the worst (1 - cvar_alpha) of a cell's cost distribution
+  prior: null             # class prior YAML for cells the camera has not seen; null = config/class_prior.yaml
+  prior_strength: 1.0     # pseudo-observations the prior is worth against the decayed class counts
 planner:
   footprint_radius: null  # m; null = the robot's circumscribed disc rounded up to 5 cm (warthog: 1.05)
   cost_weight: 10.0       # step cost = distance * (1 + cost_weight * cost)
   unknown: cost           # unknown cells: lethal, or cost (unknown_cost)
   unknown_cost: 0.5
   max_unknown_fraction: 0.3  # a pose seeing more unknown ground than this is blocked (as the footprint check)
+  cost_layer: fused_cost  # the layer planned on; risk_cost with fusion.mode risk
 outputs:
   nav2_mode: trinary      # nav2 map_server image mode: trinary or scale
   occupied_thresh: 0.65
