@@ -100,13 +100,19 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
         p_slope.data()[i] = ps;
         p_rough.data()[i] = pr;
         p_step.data()[i] = ph;
-        if (ps == 1.0f || pr == 1.0f || ph == 1.0f) {
-            p_lethal.data()[i] = 1.0f;  // a certain exceedance decides whatever the unknown terms are
-        } else {
-            p_lethal.data()[i] = 1.0f - (1.0f - ps) * (1.0f - pr) * (1.0f - ph);  // NaN when one is NaN
+        const bool all_known = !std::isnan(ps) && !std::isnan(pr) && !std::isnan(ph);
+        // As t_g: a known property at or past its limit decides although others are unknown; the
+        // unknown terms then add nothing to P_lethal and their full weight to the safe cost.
+        const bool decided = (ps >= 0.5f) || (pr >= 0.5f) || (ph >= 0.5f);  // false for NaN
+        if (!all_known && !decided) {
+            p_lethal.data()[i] = kNaN;
+            safe.data()[i] = kNaN;
+            continue;
         }
-        safe.data()[i] = w1 * std::min(s / s_crit, 1.0f) + w2 * std::min(r / r_crit, 1.0f) + w3 * std::min(h / h_crit, 1.0f);
-        if (std::isnan(s) || std::isnan(r) || std::isnan(h)) safe.data()[i] = kNaN;
+        const auto keep = [](float p) { return std::isnan(p) ? 0.0f : p; };
+        p_lethal.data()[i] = 1.0f - (1.0f - keep(ps)) * (1.0f - keep(pr)) * (1.0f - keep(ph));
+        const auto term = [](float value, float limit) { return std::isnan(value) ? 1.0f : std::min(value / limit, 1.0f); };
+        safe.data()[i] = w1 * term(s, s_crit) + w2 * term(r, r_crit) + w3 * term(h, h_crit);
     }
 }
 

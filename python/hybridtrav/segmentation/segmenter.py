@@ -227,6 +227,13 @@ class OracleSegmenter:
             label = label.resize((int(output_size[0]), int(output_size[1])), Image.NEAREST)
         return np.ascontiguousarray(np.asarray(label, dtype=np.uint8))
 
+    def segment_probabilities(self, image: np.ndarray, output_size: tuple[int, int] | None = None, *,
+                              labels: np.ndarray | None = None):
+        """The label mask with one-hot probabilities (``probabilities=None``, see probabilities.py)."""
+        from hybridtrav.segmentation.probabilities import ClassProbabilities
+
+        return ClassProbabilities(self.segment(image, output_size, labels=labels))
+
 
 def _frame_labels(labels: np.ndarray | None, output_size: tuple[int, int] | None) -> np.ndarray:
     if labels is None:
@@ -237,14 +244,6 @@ def _frame_labels(labels: np.ndarray | None, output_size: tuple[int, int] | None
 
     resized = cv2.resize(labels, tuple(int(v) for v in output_size), interpolation=cv2.INTER_NEAREST)
     return np.ascontiguousarray(resized, dtype=np.uint8)
-
-
-    def segment_probabilities(self, image: np.ndarray, output_size: tuple[int, int] | None = None, *,
-                              labels: np.ndarray | None = None):
-        """The label mask with one-hot probabilities (``probabilities=None``, see probabilities.py)."""
-        from hybridtrav.segmentation.probabilities import ClassProbabilities
-
-        return ClassProbabilities(self.segment(image, output_size, labels=labels))
 
 
 class NoSegmenter:

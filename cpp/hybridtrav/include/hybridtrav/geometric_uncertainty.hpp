@@ -21,7 +21,8 @@
 // The three exceedances are combined as independent: P_lethal = 1 - (1 - P_s)(1 - P_r)(1 - P_h).
 // They are positively correlated in reality (the same noisy cells drive all three), for which the
 // independent formula is an upper bound on the union, i.e. conservative. Unknown: as t_g, NaN when a
-// term is unknown unless a known term is certain (P = 1).
+// term is unknown unless a known term is at or past its limit (P >= 0.5); then the known terms are
+// combined and the unknown ones count at their full weight in the safe cost.
 // Also written: geometric_safe_cost = w1 min(s / s_crit, 1) + w2 min(r / r_crit, 1) + w3 min(h / h_crit, 1),
 // the cost of the cell when it is not lethal (eq. 4's sum; t_g itself jumps to 1 above a limit).
 
