@@ -71,6 +71,11 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     up -= low;  // the step's first window over the bounds: max(upper) - min(lower)
     LayerMatrix step_upper(map.rows(), map.cols());
     sliding_max(up, second_half, step_upper);
+    // The same windows over the elevation itself (the step before its n_crit correction): the spread
+    // is upper - this, so that the correction, which lowers the step, does not read as uncertainty.
+    sliding_range(input(map, "elevation"), first_half, low);
+    LayerMatrix step_raw(map.rows(), map.cols());
+    sliding_max(low, second_half, step_raw);
 
     const double side = 2.0 * fit_half + 1.0;
     const double sxx = res * res * side * fit_half * (fit_half + 1.0) * side / 3.0;
@@ -94,7 +99,7 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
         const float v = std::max(var_max.data()[i], 0.0f);
         const float ps = exceed_probability(std::tan(s), std::sqrt(v * inv_sxx), tan_crit);
         const float pr = exceed_probability(r, std::sqrt((r * r + v) * inv_dof2), r_crit);
-        const float spread = step_upper.data()[i] - h;
+        const float spread = step_upper.data()[i] - step_raw.data()[i];
         const float sd_h = std::isfinite(spread) ? std::max(spread, 0.0f) * step_scale : std::sqrt(2.0f * v);
         const float ph = exceed_probability(h, sd_h, h_crit);
         p_slope.data()[i] = ps;

@@ -15,8 +15,10 @@
 //              the measured roughness (v), and a few cells estimate it loosely. P_r = P(r > r_crit).
 //   step:      the step is a max - min of heights; its upper bound is the same max - min taken over
 //              the upper and lower bound layers (elevation +/- s sigma, s = bounds_sigma_factor), so
-//              upper - step ~ s (sigma_max + sigma_min) and sd(step) = (upper - step) / (s sqrt 2)
-//              (exact for equal sigmas of the two extreme cells). P_h = P(step > h_crit).
+//              upper - raw ~ s (sigma_max + sigma_min) and sd(step) = (upper - raw) / (s sqrt 2)
+//              (exact for equal sigmas of the two extreme cells; raw = the same windows over the
+//              elevation, i.e. the step before its n_crit correction). P_h = P(step > h_crit).
+//              Without bounds (NaN) sd = sqrt(2 v).
 // P(x > limit) = 1 - Phi((limit - x) / sd); sd = 0 gives a hard threshold (x > limit), as t_g.
 // The three exceedances are combined as independent: P_lethal = 1 - (1 - P_s)(1 - P_r)(1 - P_h).
 // They are positively correlated in reality (the same noisy cells drive all three), for which the
