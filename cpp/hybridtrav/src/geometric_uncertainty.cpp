@@ -27,6 +27,16 @@ LayerMatrix& output(GridMap& map, const char* name) {
     return map.layer(name);
 }
 
+// P(x > limit) for x ~ N(mean, var) without a square root or erfc for values more than 8 sd from the
+// limit (most cells of a map): the hot-loop form of exceed_probability.
+inline float exceed_from_variance(float mean, float var, float limit) {
+    if (std::isnan(mean)) return kNaN;
+    const float d = limit - mean;
+    if (!(var > 0.0f) || !std::isfinite(var)) return d < 0.0f ? 1.0f : 0.0f;
+    if (d * d > 64.0f * var) return d > 0.0f ? 0.0f : 1.0f;
+    return 0.5f * std::erfc(d / std::sqrt(var) * 0.70710678f);
+}
+
 }  // namespace
 
 void GeometricUncertaintyConfig::validate() const {
@@ -81,7 +91,7 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     const double sxx = res * res * side * fit_half * (fit_half + 1.0) * side / 3.0;
     const float inv_sxx = static_cast<float>(1.0 / sxx);
     const float inv_dof2 = static_cast<float>(1.0 / (2.0 * (side * side - 3.0)));
-    const float step_scale = static_cast<float>(1.0 / (config.bounds_sigma_factor * std::sqrt(2.0)));
+    const float step_scale2 = static_cast<float>(1.0 / (2.0 * config.bounds_sigma_factor * config.bounds_sigma_factor));
     const float tan_crit = static_cast<float>(std::tan(g.critical_slope));
     const auto s_crit = static_cast<float>(g.critical_slope), r_crit = static_cast<float>(g.critical_roughness),
                h_crit = static_cast<float>(g.critical_step);
@@ -97,11 +107,15 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     for (Eigen::Index i = 0; i < cells; ++i) {
         const float s = slope.data()[i], r = roughness.data()[i], h = step.data()[i];
         const float v = std::max(var_max.data()[i], 0.0f);
-        const float ps = exceed_probability(std::tan(s), std::sqrt(v * inv_sxx), tan_crit);
-        const float pr = exceed_probability(r, std::sqrt((r * r + v) * inv_dof2), r_crit);
+        // Slope: tan(s_crit) - tan(s) >= s_crit - s, so a slope more than 8 sd (of the gradient) below
+        // its limit in angle is also below it in gradient: no tan needed for most cells.
+        const float var_g = v * inv_sxx;
+        const float ds = s_crit - s;
+        const float ps = (ds > 0.0f && ds * ds > 64.0f * var_g) ? 0.0f : exceed_from_variance(std::tan(s), var_g, tan_crit);
+        const float pr = exceed_from_variance(r, (r * r + v) * inv_dof2, r_crit);
         const float spread = step_upper.data()[i] - step_raw.data()[i];
-        const float sd_h = std::isfinite(spread) ? std::max(spread, 0.0f) * step_scale : std::sqrt(2.0f * v);
-        const float ph = exceed_probability(h, sd_h, h_crit);
+        const float var_h = std::isfinite(spread) ? spread * spread * step_scale2 : 2.0f * v;
+        const float ph = exceed_from_variance(h, spread < 0.0f ? 0.0f : var_h, h_crit);
         p_slope.data()[i] = ps;
         p_rough.data()[i] = pr;
         p_step.data()[i] = ph;

@@ -76,6 +76,9 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
     const float* safe = read(map, "geometric_safe_cost", "map");
     const std::size_t k_count = config.class_ids.size();
     std::vector<const float*> counts(k_count, nullptr);  // nullptr: no count layer, never observed
+    // The projector's total decayed count says which cells were ever observed: the counts of the
+    // others (most of the map) need not be read. Without it every count layer is read.
+    const float* seen_total = evidence.has_layer("semantic_evidence_total") ? evidence.raw_data("semantic_evidence_total") : nullptr;
     for (std::size_t k = 0; k < k_count; ++k) {
         const std::string name = class_count_layer(config.class_ids[k]);
         if (evidence.has_layer(name)) counts[k] = evidence.raw_data(name);
@@ -104,6 +107,12 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
     const auto tail = static_cast<float>(1.0 - config.cvar_alpha);
     const auto a = static_cast<float>(config.semantic_weight);
     std::vector<float> p(k_count);
+    float prior_lethal = 0.0f, prior_mean = 0.0f, prior_second = 0.0f;  // of the prior alone (unseen cells)
+    for (std::size_t k = 0; k < k_count; ++k) {
+        if (lethal[k]) prior_lethal += prior[k];
+        prior_mean += prior[k] * cost[k];
+        prior_second += prior[k] * cost[k] * cost[k];
+    }
 
     const Offsets om(map), oe(evidence);
     for (int r = 0; r < g.rows; ++r) {
@@ -111,10 +120,12 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             const std::ptrdiff_t i = om.rows[static_cast<std::size_t>(r)] + om.cols[static_cast<std::size_t>(c)];
             const std::ptrdiff_t j = oe.rows[static_cast<std::size_t>(r)] + oe.cols[static_cast<std::size_t>(c)];
             float total = 0.0f;
-            for (std::size_t k = 0; k < k_count; ++k) {
-                const float v = counts[k] ? counts[k][j] : 0.0f;
-                p[k] = v == v ? v : 0.0f;
-                total += p[k];
+            if (seen_total == nullptr || seen_total[j] > 0.0f) {
+                for (std::size_t k = 0; k < k_count; ++k) {
+                    const float v = counts[k] ? counts[k][j] : 0.0f;
+                    p[k] = v == v ? v : 0.0f;
+                    total += p[k];
+                }
             }
             float pg = p_geo[i], gsafe = safe[i];
             const bool seen = total > 0.0f;
@@ -124,12 +135,16 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
                 continue;
             }
             const float norm = 1.0f / (total + s0);
-            float lethal_mass = 0.0f, mean = 0.0f, second = 0.0f;
-            for (std::size_t k = 0; k < k_count; ++k) {
-                p[k] = seen ? (p[k] + s0 * prior[k]) * norm : prior[k];
-                if (lethal[k]) lethal_mass += p[k];
-                mean += p[k] * cost[k];
-                second += p[k] * cost[k] * cost[k];
+            float lethal_mass = prior_lethal, mean = prior_mean, second = prior_second;
+            const std::vector<float>& q = seen ? p : prior;
+            if (seen) {
+                lethal_mass = mean = second = 0.0f;
+                for (std::size_t k = 0; k < k_count; ++k) {
+                    p[k] = (p[k] + s0 * prior[k]) * norm;
+                    if (lethal[k]) lethal_mass += p[k];
+                    mean += p[k] * cost[k];
+                    second += p[k] * cost[k] * cost[k];
+                }
             }
             sem_mean[i] = mean;
             sem_std[i] = std::sqrt(std::max(second - mean * mean, 0.0f));
@@ -145,15 +160,21 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             float mean_cost = lethal_total;
             float taken = std::min(lethal_total, tail);
             float tail_cost = taken;
-            for (std::size_t k : safe_order) {
-                const float mass = safe_scale * p[k];
-                const float atom = wa * cost[k] + wb * gsafe;
-                mean_cost += mass * atom;
-                const float t = std::min(mass, tail - taken);
-                if (t > 0.0f) {
-                    tail_cost += t * atom;
-                    taken += t;
+            // mean of the safe atoms: a * sum q_k t_k + b * g * sum q_k over the non-lethal classes
+            float safe_mass = 1.0f - lethal_mass, safe_cost_sum = mean - lethal_mass;
+            if (config.lethal < 1.0) {  // lethal classes may cost less than 1: sum the safe ones explicitly
+                safe_mass = safe_cost_sum = 0.0f;
+                for (std::size_t k : safe_order) {
+                    safe_mass += q[k];
+                    safe_cost_sum += q[k] * cost[k];
                 }
+            }
+            mean_cost += safe_scale * (wa * safe_cost_sum + wb * gsafe * safe_mass);
+            for (std::size_t k : safe_order) {  // the tail: most expensive safe atoms first
+                if (taken >= tail) break;
+                const float t = std::min(safe_scale * q[k], tail - taken);
+                tail_cost += t * (wa * cost[k] + wb * gsafe);
+                taken += t;
             }
             traversable[i] = 1.0f - lethal_total;
             expected[i] = std::min(mean_cost, 1.0f);

@@ -1,0 +1,115 @@
+"""Risk layers (issue 15): geometric uncertainty + risk fusion on a 400 x 400 map, the projector's class
+counts, and the segmenter's probability output against the mask-only path.
+
+Single thread for the C++ figures (they run in one thread; the GIL is released). The map: 0.1 m
+cells, rolling terrain with 2 cm noise, variance 1e-4..4e-3 m^2, bounds -/+ 2 sigma, class counts of
+18 classes on a 13,000-cell camera wedge. Figures are the minimum over the repetitions (the machine is
+shared; the median is in the note). Run: python benchmarks/run.py --only risk
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+
+import numpy as np
+
+
+def _timed(function, repeats: int, clock=time.perf_counter) -> tuple[float, float]:
+    times = []
+    for _ in range(repeats):
+        start = clock()
+        function()
+        times.append(clock() - start)
+    return min(times) * 1e3, statistics.median(times) * 1e3
+
+
+def _risk_map():
+    from hybridtrav import GeometricTraversability, GridMap
+    from hybridtrav.layers import semantic_count_layer
+    from hybridtrav.semantics.risk import RiskFusion
+
+    grid = GridMap(length=(40.0, 40.0), resolution=0.1, center=(0.0, 0.0))
+    rng = np.random.default_rng(0)
+    y, x = np.mgrid[0:400, 0:400] * 0.1
+    elevation = (0.3 * np.sin(x / 3.0) * np.cos(y / 4.0) + rng.normal(0, 0.02, x.shape)).astype(np.float32)
+    variance = rng.uniform(1e-4, 4e-3, x.shape).astype(np.float32)
+    sigma = np.sqrt(variance)
+    for name, value in (("elevation", elevation), ("variance", variance), ("lower_bound", elevation - 2 * sigma),
+                        ("upper_bound", elevation + 2 * sigma)):
+        grid.add_layer(name)
+        grid[name] = value
+    geometry = GeometricTraversability("warthog")
+    geometry.compute(grid)
+    fusion = RiskFusion()
+    wedge = (np.abs(y - 20.0) < (x - 20.0) * 0.35) & (x > 20.0)  # about 13,000 cells in view
+    total = np.full(x.shape, np.nan, np.float32)
+    total[wedge] = 0.0
+    for raw in fusion.class_ids:
+        counts = np.full(x.shape, np.nan, np.float32)
+        counts[wedge] = rng.uniform(0, 3, int(wedge.sum()))
+        total[wedge] += counts[wedge]
+        grid.add_layer(semantic_count_layer(raw))
+        grid[semantic_count_layer(raw)] = counts
+    grid.add_layer("semantic_evidence_total")  # the projector writes it: which cells were ever observed
+    grid["semantic_evidence_total"] = total
+    return grid, geometry, fusion, int(wedge.sum())
+
+
+def run(ctx) -> list[dict]:
+    repeats = 5 if ctx.quick else 30
+    grid, geometry, fusion, wedge = _risk_map()
+    uncertainty = _timed(lambda: geometry.compute_uncertainty(grid, 2.0), repeats)
+    risk = _timed(lambda: fusion.compute(grid), repeats)
+    both = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid)), repeats)
+    cpu = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid)), repeats, time.process_time)
+    rows = [
+        {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion", "value": both[0],
+         "unit": "ms", "target": "<= 5 ms", "note": f"median {both[1]:.2f} ms, single thread; {wedge} cells with counts; process CPU time "
+                 f"min {cpu[0]:.2f} ms, median {cpu[1]:.2f} ms"},
+        {"figure": "  of which geometric uncertainty (5 sliding passes + erfc where needed)", "value": uncertainty[0],
+         "unit": "ms", "note": f"median {uncertainty[1]:.2f} ms"},
+        {"figure": "  of which risk fusion (18 classes, CVaR 0.9)", "value": risk[0], "unit": "ms",
+         "note": f"median {risk[1]:.2f} ms"},
+    ]
+    if not ctx.quick:
+        rows += _segmenter_rows(repeats=12)
+    return rows
+
+
+def _segmenter_rows(repeats: int) -> list[dict]:
+    """Mask-only against mask + softmax, interleaved so that both see the same machine load."""
+    from hybridtrav.pipeline.build import demo_model_path
+    from hybridtrav.segmentation.segmenter import TorchScriptSegmenter
+
+    segmenter = TorchScriptSegmenter(demo_model_path())
+    image = (np.random.default_rng(1).random((400, 640, 3)) * 255).astype(np.uint8)
+    for _ in range(2):
+        segmenter.segment_probabilities(image, (640, 400))
+    mask_times, probability_times = [], []
+    for _ in range(repeats):
+        mask_times.append(_timed(lambda: segmenter.segment(image, (640, 400)), 1)[0])
+        probability_times.append(_timed(lambda: segmenter.segment_probabilities(image, (640, 400)), 1)[0])
+    mask, probability = min(mask_times), min(probability_times)
+    ratios = [p / m for p, m in zip(probability_times, mask_times)]
+    return [
+        {"figure": f"demo ERFNet mask only, 640 x 400 in, {segmenter.input_size[0]} x {segmenter.input_size[1]} "
+                   f"net, {segmenter.num_threads} threads, {segmenter.precision}", "value": mask, "unit": "ms",
+         "note": f"median {statistics.median(mask_times):.1f} ms"},
+        {"figure": "  the same with softmax probabilities at network resolution", "value": probability,
+         "unit": "ms", "target": "<= 1.15 x mask only",
+         "note": f"min/min {probability / mask:.3f}x, median of paired ratios {statistics.median(ratios):.3f}x"},
+    ]
+
+
+if __name__ == "__main__":
+    import json
+    from pathlib import Path
+    import sys
+
+    class _Ctx:
+        quick = "--quick" in sys.argv
+        build_dir = Path("build/dev")
+
+    for row in run(_Ctx()):
+        print(json.dumps(row))
