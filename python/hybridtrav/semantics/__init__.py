@@ -6,5 +6,6 @@ _EXPORTS = {
     "hybridtrav.semantics.projector": "SemanticProjector SemanticProjectorConfig",
     "hybridtrav.semantics.costs": "SemanticCostTable load_semantic_costs default_cost_table",
     "hybridtrav.semantics.fusion": "fuse_costs",
+    "hybridtrav.semantics.risk": "RiskFusion load_class_prior",
 }
 __getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)
