@@ -3,8 +3,9 @@ counts, and the segmenter's probability output against the mask-only path.
 
 Single thread for the C++ figures (they run in one thread; the GIL is released). The map: 0.1 m
 cells, rolling terrain with 2 cm noise, variance 1e-4..4e-3 m^2, bounds -/+ 2 sigma, class counts of
-18 classes on a 13,000-cell camera wedge. Figures are the minimum over the repetitions (the machine is
-shared; the median is in the note). Run: python benchmarks/run.py --only risk
+18 classes on a 13,000-cell camera wedge. C++ figures are the minimum over the repetitions of the
+process CPU time (single thread; the shared machine's load inflates wall clock, given in the notes);
+the segmenter pair is wall clock, interleaved (mask, probabilities, mask, ...) so both see the same load. Run: python benchmarks/run.py --only risk
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ import time
 import numpy as np
 
 
-def _timed(function, repeats: int, clock=time.perf_counter) -> tuple[float, float]:
+def _timed(function, repeats: int, clock=time.process_time) -> tuple[float, float]:
     times = []
     for _ in range(repeats):
         start = clock()
@@ -62,19 +63,46 @@ def run(ctx) -> list[dict]:
     uncertainty = _timed(lambda: geometry.compute_uncertainty(grid, 2.0), repeats)
     risk = _timed(lambda: fusion.compute(grid), repeats)
     both = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid)), repeats)
-    cpu = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid)), repeats, time.process_time)
+    wall = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid)), repeats, time.perf_counter)
     rows = [
         {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion", "value": both[0],
-         "unit": "ms", "target": "<= 5 ms", "note": f"median {both[1]:.2f} ms, single thread; {wedge} cells with counts; process CPU time "
-                 f"min {cpu[0]:.2f} ms, median {cpu[1]:.2f} ms"},
+         "unit": "ms", "target": "<= 5 ms", "note": f"median {both[1]:.2f} ms, single thread; {wedge} cells with counts; wall clock "
+                 f"min {wall[0]:.2f} ms, median {wall[1]:.2f} ms"},
         {"figure": "  of which geometric uncertainty (5 sliding passes + erfc where needed)", "value": uncertainty[0],
          "unit": "ms", "note": f"median {uncertainty[1]:.2f} ms"},
         {"figure": "  of which risk fusion (18 classes, CVaR 0.9)", "value": risk[0], "unit": "ms",
          "note": f"median {risk[1]:.2f} ms"},
     ]
+    rows += _projection_rows(repeats)
     if not ctx.quick:
         rows += _segmenter_rows(repeats=12)
     return rows
+
+
+def _projection_rows(repeats: int) -> list[dict]:
+    """The projector's mask path with and without the per-class counts (flat 400 x 400 map, 640 x 400 mask)."""
+    from hybridtrav import GridMap, PinholeCamera, SemanticProjector
+    from hybridtrav.semantics.projector import SemanticProjectorConfig
+
+    grid = GridMap(length=(40.0, 40.0), resolution=0.1, center=(0.0, 0.0))
+    grid.add_layer("elevation", 0.0)
+    camera = PinholeCamera(np.array([[440.0, 0, 320], [0, 440, 200], [0, 0, 1]]), 640, 400)
+    T = np.eye(4)
+    T[:3, :3] = [[0, -1, 0], [0, 0, -1], [1, 0, 0]]
+    T[:3, 3] = -T[:3, :3] @ [0.0, 0.0, 1.8]
+    mask = np.full((400, 640), 3, np.uint8)
+    mask[300:, 200:400] = 19
+    times = {}
+    for counts in (False, True):
+        projector = SemanticProjector(camera, config=SemanticProjectorConfig(class_counts=counts))
+        projector.update(grid, mask, T)
+        times[counts] = _timed(lambda: projector.update(grid, mask, T), repeats)
+    stats = projector.update(grid, mask, T)
+    return [
+        {"figure": "projector mask path without / with class counts (18 classes)", "value": times[True][0],
+         "unit": "ms", "note": f"without {times[False][0]:.2f} ms (medians {times[False][1]:.2f} / {times[True][1]:.2f}); "
+                               f"{stats.updated} cells updated, single thread"},
+    ]
 
 
 def _segmenter_rows(repeats: int) -> list[dict]:
@@ -88,8 +116,9 @@ def _segmenter_rows(repeats: int) -> list[dict]:
         segmenter.segment_probabilities(image, (640, 400))
     mask_times, probability_times = [], []
     for _ in range(repeats):
-        mask_times.append(_timed(lambda: segmenter.segment(image, (640, 400)), 1)[0])
-        probability_times.append(_timed(lambda: segmenter.segment_probabilities(image, (640, 400)), 1)[0])
+        mask_times.append(_timed(lambda: segmenter.segment(image, (640, 400)), 1, time.perf_counter)[0])
+        probability_times.append(_timed(lambda: segmenter.segment_probabilities(image, (640, 400)), 1,
+                                        time.perf_counter)[0])
     mask, probability = min(mask_times), min(probability_times)
     ratios = [p / m for p, m in zip(probability_times, mask_times)]
     return [
