@@ -11,4 +11,5 @@ PYBIND11_MODULE(_core, m) {
     hybridtrav::bindings::bind_geometry(m);
     hybridtrav::bindings::bind_global_map(m);
     hybridtrav::bindings::bind_planner(m);
+    hybridtrav::bindings::bind_risk(m);
 }

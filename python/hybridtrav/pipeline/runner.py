@@ -120,7 +120,7 @@ def plan_ahead(last: PipelineResult, config: PipelineConfig, goal_distance: floa
     known cell nearest to ``goal_distance`` m ahead of the robot body (planning/goal.py)."""
     from hybridtrav.planning.goal import goal_ahead
 
-    goal, outcome = goal_ahead(last.grid, last.robot_pose(), goal_distance, config.planner)
+    goal, outcome = goal_ahead(last.grid, last.robot_pose(), goal_distance, config.planner, layer=config.planner.cost_layer)
     if not outcome.ok:
         log.info("no path planned: %s", outcome.message)  # the caller reports it (cli: PlanOutcome.summary)
     return outcome, goal

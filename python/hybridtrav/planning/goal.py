@@ -19,14 +19,13 @@ from typing import Optional
 
 import numpy as np
 
-from hybridtrav.layers import FUSED_COST
 from hybridtrav.planning.planner import PlannerConfig, PlanOutcome, explain_enclosed, plan_on_grid
 
 _TRY_NEXT = ("goal_blocked", "goal_enclosed")
 
 
 def goal_ahead(grid, pose: tuple[float, float, float], distance: float, config: PlannerConfig,
-               layer: str = FUSED_COST, tries: int = 100) -> tuple[Optional[tuple[float, float]], PlanOutcome]:
+               layer: Optional[str] = None, tries: int = 100) -> tuple[Optional[tuple[float, float]], PlanOutcome]:
     """(goal (x, y) or None, the plan to it) for the known cell nearest to ``distance`` m ahead of
     ``pose`` = (x, y, yaw) that the planner can reach (see the module docstring). Without a path the
     outcome says why and the goal is the first candidate tried (None when there was none)."""
@@ -38,6 +37,7 @@ def goal_ahead(grid, pose: tuple[float, float, float], distance: float, config: 
     if not grid.contains_position(x, y):
         return None, PlanOutcome("start_blocked", f"the robot at ({x:.2f}, {y:.2f}) is outside the map",
                                  block_reason="off_map")
+    layer = layer or config.cost_layer
     cost = np.array(grid[layer])
     known = np.argwhere(np.isfinite(cost) & _maybe_reachable(grid, cost, (x, y), config))
     if not len(known):

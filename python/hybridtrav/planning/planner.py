@@ -54,6 +54,7 @@ class PlannerConfig(BaseModel):
     heuristic_weight: float = Field(1.5, ge=1.0, allow_inf_nan=False)
     max_expansions: int = Field(200_000, ge=1, description="search budget: expanded states")
     goal_tolerance: float = Field(0.3, ge=0.0, allow_inf_nan=False, description="m")
+    cost_layer: str = Field("fused_cost", min_length=1, description="layer planned on (risk_cost in risk mode)")
 
     @field_validator("yaw_bins")
     @classmethod

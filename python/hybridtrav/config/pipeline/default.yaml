@@ -17,6 +17,10 @@ fusion:                   # t_f = alpha t_t + beta t_g (normalised), lethal wher
   alpha: 0.5
   beta: 0.5
   one_known: use_known    # where only one cost is known: use it (use_known) or leave unknown
+  mode: eq5               # eq5: fused_cost only; risk: also traversable_probability, expected_cost, risk_cost
+  cvar_alpha: 0.9         # risk_cost = mean of the worst (1 - cvar_alpha) of a cell's cost distribution
+  prior: null             # class prior YAML for cells the camera has not seen; null = config/class_prior.yaml
+  prior_strength: 1.0     # pseudo-observations the prior is worth against the decayed class counts
 planner:                  # the footprint lattice planner (docs/planning.md)
   footprint_length: null  # m, body x; null = the robot preset's footprint (warthog 1.52, small_wheeled 0.51)
   footprint_width: null   # m, body y; null = from the robot preset (warthog 1.38, small_wheeled 0.43)
@@ -35,6 +39,7 @@ planner:                  # the footprint lattice planner (docs/planning.md)
   heuristic_weight: 1.5   # weighted A*: <= 1.5x the optimum (2-4 % in practice), 10-2000x fewer expansions
   max_expansions: 200000  # search budget (expanded states)
   goal_tolerance: 0.3     # m: a pose this close to the goal reaches it
+  cost_layer: fused_cost    # the layer planned on; risk_cost with fusion.mode risk
 outputs:
   nav2_mode: trinary      # nav2 map_server image mode: trinary or scale
   occupied_thresh: 0.65
