@@ -52,15 +52,18 @@ def run_command(
     camera_info_topic: Optional[str] = typer.Option(None, help="Bags: CameraInfo topic."),
     pose_topic: Optional[str] = typer.Option(None, help="Bags: Odometry/PoseWithCovarianceStamped topic, or 'tf'."),
     rerun: bool = typer.Option(False, help="Also record run.rrd (needs the rerun extra)."),
+    pictures_every: int = typer.Option(0, min=0, help="Write frames/NNNNNN.png every N-th frame (0: none)."),
 ) -> None:
-    """Run the hybrid pipeline over a recorded sequence and write the cost maps, pictures and bags."""
+    """Run the hybrid pipeline over a recorded sequence and write the cost maps, video and bags."""
     overrides: dict = {}
+    if pictures_every:
+        overrides.setdefault("outputs", {}).update(pictures=True, pictures_every=pictures_every)
     if segmenter:
         overrides.setdefault("segmentation", {})["kind"] = segmenter
     if model:
         overrides.setdefault("segmentation", {})["model"] = str(model)
     if rerun:
-        overrides["outputs"] = {"rerun": True}
+        overrides.setdefault("outputs", {})["rerun"] = True
     topics = {k: v for k, v in dict(cloud_topic=cloud_topic, image_topic=image_topic,
                                     camera_info_topic=camera_info_topic, pose_topic=pose_topic).items() if v}
     try:
@@ -83,6 +86,10 @@ def _report(summary, path, out: Path) -> None:
         typer.echo(f"  {name}: {written}")
 
 
+# the demo is short: every frame gets a picture and a video frame (the run waits for the drawing)
+DEMO_OUTPUTS = {"pictures": True, "render_when_busy": "wait"}
+
+
 def demo_command(
     out: Path = typer.Option(Path("out/demo"), help="Output folder."),
     frames: int = typer.Option(60, help="Frames of the synthetic drive (10 Hz)."),
@@ -98,7 +105,8 @@ def demo_command(
     typer.echo(f"simulating {frames} frames of world seed {seed} into {sequence} ...")
     simulate_sequence(sequence, SimConfig(seed=seed, frames=frames))
     with _replay_with_progress() as replay:
-        summary, path, goal = replay(sequence, out, None, {"segmentation": {"kind": segmenter}}, None)
+        summary, path, goal = replay(sequence, out, None, {"segmentation": {"kind": segmenter},
+                                                            "outputs": DEMO_OUTPUTS}, None)
     report, score, crossings = run_report(summary, path, goal, GroundTruth.load(sequence / "ground_truth.npz"))
     (out / "evaluation.json").write_text(json.dumps(report, indent=1) + "\n")
     _report(summary, path, out)
@@ -123,7 +131,7 @@ def dump_config_command(
 
 
 def plan_command(
-    layers: Path = typer.Argument(..., help="A layers.npz written by `run` or `demo`."),
+    layers: Path = typer.Argument(..., help="A layers.npz or a whole-drive tile set (global_map/) from `run`."),
     start: str = typer.Option(..., help="Start position 'x,y' in metres (map frame)."),
     goal: str = typer.Option(..., help="Goal position 'x,y' in metres."),
     out: Path = typer.Option(Path("out/plan.png"), help="Picture of the cost map with the path."),
@@ -132,7 +140,7 @@ def plan_command(
 ) -> None:
     """Plan a terrain-aware A* path on a saved cost map and draw it."""
     from hybridtrav.io.figures import render_frame
-    from hybridtrav.io.npz import load_grid_npz
+    from hybridtrav.mapping.global_map import planning_grid
     from hybridtrav.pipeline.outputs import cost_view
     from hybridtrav.config.settings import load_pipeline_config
     from hybridtrav.pipeline.build import make_footprint_checker
@@ -142,7 +150,7 @@ def plan_command(
         sx, sy = (float(v) for v in start.split(","))
         gx, gy = (float(v) for v in goal.split(","))
         settings = load_pipeline_config(config)
-        grid = load_grid_npz(layers).grid
+        grid = planning_grid(layers, (sx, sy), (gx, gy))
         goal_cell = grid.index_of(gx, gy)
         path = plan_on_grid(grid, (sx, sy), goal_cell, settings.planner,
                             make_footprint_checker(settings), layer=layer)
@@ -151,5 +159,6 @@ def plan_command(
     if path is None:
         _fail(f"no drivable path from ({sx}, {sy}) to ({gx}, {gy}) on layer {layer}")
     out.parent.mkdir(parents=True, exist_ok=True)
-    render_frame(out, cost_view(grid, layer), path_xy=path.positions, goal_xy=(gx, gy), title="planned path")
+    render_frame(out, cost_view(grid, layer), path_xy=path.positions, goal_xy=(gx, gy), start_xy=(sx, sy),
+                 title="planned path")
     typer.echo(f"path: {len(path.cells)} cells, {path.length:.1f} m, cost {path.cost:.1f}; picture {out}")

@@ -25,6 +25,7 @@ from hybridtrav.geometry.robots import RobotPreset, load_robot_preset
 from hybridtrav.geometry.traversability import GeometricTraversabilityConfig
 from hybridtrav.layers import ELEVATION, FUSED_COST, GEOMETRIC_COST, SEMANTIC_COST
 from hybridtrav.mapping.elevation_mapper import ElevationMapperConfig
+from hybridtrav.mapping.global_map import GlobalMapSettings
 from hybridtrav.planning.planner import PlannerConfig, planning_radius
 from hybridtrav.semantics.projector import SemanticProjectorConfig
 
@@ -63,7 +64,11 @@ class FusionSettings(_Section):
 
 
 class OutputSettings(_Section):
-    """What `run`/`demo` write: nav2 map files, the layer archive, bags, pictures, rerun."""
+    """What `run`/`demo` write: nav2 map files, the layer archive, bags, pictures, the video, rerun.
+
+    Sized for long recordings: per-frame pictures are off unless asked for (``pictures``, every
+    ``pictures_every``-th frame), the drive video is encoded as it goes by a background render worker
+    (pipeline/render_worker.py, policy ``render_when_busy``), bags are streamed to disk."""
 
     nav2_mode: Literal["trinary", "scale"] = "trinary"
     occupied_thresh: float = Field(0.65, gt=0.0, lt=1.0)
@@ -71,8 +76,15 @@ class OutputSettings(_Section):
     bags: list[Literal["ros1", "ros2"]] = ["ros1", "ros2"]
     bag_every: int = Field(5, ge=1, description="write every n-th frame's map into the bags (and the last)")
     bag_layers: list[str] = [ELEVATION, GEOMETRIC_COST, SEMANTIC_COST, FUSED_COST]
-    pictures: bool = True
-    animation: bool = True
+    pictures: bool = Field(False, description="write frames/NNNNNN.png (every pictures_every-th frame)")
+    pictures_every: int = Field(1, ge=1, description="with pictures: every n-th frame gets a picture")
+    animation: bool = Field(True, description="drive.mp4, the drive at the data's real rate (imageio-ffmpeg)")
+    animation_every: int = Field(1, ge=1, description="draw every n-th frame for the video")
+    video_fps: float = Field(10.0, gt=0.0, description="frame rate of drive.mp4 (pictures keep their stamps)")
+    render_when_busy: Literal["drop", "wait"] = Field(
+        "drop", description="render queue full: drop the frame's picture (run never waits) or wait")
+    render_queue: int = Field(4, ge=1, description="frames waiting for the render worker at most")
+    render_worker: Literal["process", "thread"] = "process"
     rerun: bool = False
 
 
@@ -97,6 +109,7 @@ class PipelineConfig(_Section):
     planner: PlannerConfig = PlannerConfig()
     outputs: OutputSettings = OutputSettings()
     live: LiveSettings = LiveSettings()
+    global_map: GlobalMapSettings = GlobalMapSettings()
 
     @model_validator(mode="before")
     @classmethod

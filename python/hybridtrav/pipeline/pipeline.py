@@ -8,7 +8,8 @@ One time step (`Pipeline.process(frame)`, deterministic replay) runs the seed pa
    ERFNet, or the ground-truth labels for the oracle);
 3. **traversability-map generation**: a consistent copy of the elevation map gets the geometric
    layers (slope, roughness, step height, t_g), the newest mask is projected into it (t_t, with
-   occlusion and per-cell class fusion), and eq. 5 fuses both into ``fused_cost``.
+   occlusion and per-cell class fusion), and eq. 5 fuses both into ``fused_cost``; the generated
+   window's layers are absorbed into the whole-drive map (``global_map``), when enabled.
 
 The three modules and eq. 5 are those of "Hybrid Terrain Traversability Analysis in Off-road
 Environments" (the seed paper, cited in the README).
@@ -69,6 +70,11 @@ class Pipeline:
         self._lock = threading.Lock()  # guards the projector and the pending observation
         self.last_pose: Optional[np.ndarray] = None
         self.last_stamp = 0.0
+        self.global_map = None  # the whole drive (mapping/global_map.py), fed by generate()
+        if self.config.global_map.enabled:
+            from hybridtrav.mapping.global_map import WholeDriveMap
+
+            self.global_map = WholeDriveMap(self.config.global_map, self.config.mapper.resolution)
 
     # --- 1. elevation mapping ----------------------------------------------------------------
     def map_step(self, frame: Frame) -> float:
@@ -127,6 +133,10 @@ class Pipeline:
         grid[FUSED_COST] = fuse_costs(grid[SEMANTIC_COST], grid[GEOMETRIC_COST], fusion.alpha, fusion.beta,
                                       one_known=fusion.one_known)
         timings["fusion"] = time.perf_counter() - t
+        if self.global_map is not None:  # before the next move takes cells out of the window
+            t = time.perf_counter()
+            self.global_map.absorb(grid)
+            timings["global_map"] = time.perf_counter() - t
         timings["generation"] = time.perf_counter() - start
         pose = self.last_pose if self.last_pose is not None else np.eye(4)
         return PipelineResult(grid=grid, stamp=self.last_stamp, T_map_lidar=pose,

@@ -147,7 +147,7 @@ def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = 
         config = load_pipeline_config(config, overrides)
     frames = open_source(source_path, topics)
     pipeline = Pipeline(config)
-    outputs = RunOutputs(out, config.outputs)
+    outputs = RunOutputs(out, config.outputs, global_map=pipeline.global_map)
     if on_start is not None:
         on_start(frame_count(frames, max_frames))
     # signals stay caught until the end-of-run files are written (run_frames reports the interrupt)

@@ -33,10 +33,12 @@ def test_dump_config_with_environment_override():
 
 def test_run_writes_every_output(small_sequence, tmp_path):
     out = tmp_path / "run"
-    result = runner.invoke(app, ["run", str(small_sequence), "--out", str(out), "--segmenter", "oracle"])
+    result = runner.invoke(app, ["run", str(small_sequence), "--out", str(out), "--segmenter", "oracle",
+                                 "--pictures-every", "1"])
     assert result.exit_code == 0, result.output
     assert "processed 3 frames" in result.output
-    for name in ("cost_map.yaml", "cost_map.pgm", "layers.npz", "cost_map.png", "drive.gif", "cost_map.bag"):
+    for name in ("cost_map.yaml", "cost_map.pgm", "layers.npz", "cost_map.png", "drive.mp4", "cost_map.bag",
+                 "whole_drive.npz", "whole_drive.yaml", "global_map/global_map.txt"):
         assert (out / name).is_file(), name
     assert (out / "cost_map_ros2" / "metadata.yaml").is_file()
     assert len(list((out / "frames").glob("*.png"))) == 3

@@ -33,3 +33,40 @@ def test_render_frame_and_animation(tmp_path):
 def test_animation_needs_frames(tmp_path):
     with pytest.raises(ValueError, match="at least one frame"):
         write_animation([], tmp_path / "x.gif")
+
+
+def test_plan_picture_has_one_panel_and_a_key(tmp_path):
+    from hybridtrav.io.figures import MAP_ONLY_SIZE, PATH_COLOUR, draw_frame
+
+    view = CostMapView(cost=np.zeros((20, 20), np.float32), extent=(-5.0, 5.0, -5.0, 5.0))
+    pixels = draw_frame(view, path_xy=np.array([[-3.0, -3.0], [3.0, 3.0]]), goal_xy=(3.0, 3.0), start_xy=(-3.0, -3.0))
+    assert pixels.shape == (MAP_ONLY_SIZE[1], MAP_ONLY_SIZE[0], 3)  # no empty camera/mask panels
+    blue = np.array([int(PATH_COLOUR[i:i + 2], 16) for i in (1, 3, 5)])
+    assert (np.abs(pixels.astype(int) - blue).sum(axis=2) < 10).sum() > 200  # path, start, goal and key
+
+
+def test_mask_legend_names_the_classes_present(monkeypatch):
+    import matplotlib.axes
+
+    from hybridtrav.io.figures import draw_frame
+
+    labels = []
+    original = matplotlib.axes.Axes.legend
+
+    def spy(self, *args, **kwargs):
+        labels.append([h.get_label() for h in kwargs.get("handles", [])])
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "legend", spy)
+    mask = np.full((40, 64), 3, np.uint8)  # grass
+    mask[:10] = 7  # sky
+    draw_frame(CostMapView(np.zeros((4, 4), np.float32), (0, 1, 0, 1)), np.zeros((40, 64, 3), np.uint8), mask,
+               robot_pose=(0.5, 0.5, 0.0))
+    assert ["grass", "sky"] in labels
+    assert ["robot (heading)"] in labels
+
+
+def test_frame_titles_count_seconds_from_the_first_frame():
+    from hybridtrav.io.figures import frame_title
+
+    assert frame_title(12, 1_700_000_001.25, 1_700_000_000.0) == "frame 12, t = 1.2 s"

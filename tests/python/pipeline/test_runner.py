@@ -38,7 +38,10 @@ def sequence(tmp_path_factory) -> Path:
 
 
 def interrupted_run(sequence: Path, out: Path, signum: int) -> tuple[int, str]:
-    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[3] / "python"))
+    # pictures on, drawn in step with the run: the first picture tells that the first frame is done
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[3] / "python"),
+               HYBRIDTRAV_OUTPUTS__PICTURES="true", HYBRIDTRAV_OUTPUTS__RENDER_WHEN_BUSY="wait",
+               HYBRIDTRAV_OUTPUTS__RENDER_QUEUE="1")
     command = [sys.executable, "-m", "hybridtrav", "run", str(sequence), "--out", str(out), "--segmenter", "oracle"]
     process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, env=env)
     deadline = time.monotonic() + 120

@@ -30,10 +30,25 @@ outputs:
   bags: [ros1, ros2]      # cost-map bags to write
   bag_every: 5            # every n-th frame's map goes into the bags (and the last frame's)
   bag_layers: [elevation, geometric_cost, semantic_cost, fused_cost]  # grid_map_msgs/GridMap layers
-  pictures: true          # one Fig. 4 style picture per frame
-  animation: true         # GIF of the drive
+  pictures: false         # frames/NNNNNN.png; `run --pictures-every N` turns them on (demo: every frame)
+  pictures_every: 1       # with pictures: every n-th frame
+  animation: true         # drive.mp4 at the data's real rate, encoded as it goes (needs imageio-ffmpeg)
+  animation_every: 1      # draw every n-th frame for the video
+  video_fps: 10.0
+  render_when_busy: drop  # render queue full: drop that frame's picture (the run never waits) or wait
+  render_queue: 4         # frames waiting to be drawn at most (memory stays flat)
+  render_worker: process  # process (its own core) or thread
   rerun: false            # .rrd recording (needs the rerun extra)
 live:
   generation_period: 0.2  # s between traversability-map generations (timer)
   cloud_queue: 2          # clouds waiting for the mapper; the oldest is dropped beyond this
   image_queue: 2
+global_map:               # the whole drive in tiles (mapping/global_map.py, docs/global_map.md)
+  enabled: true
+  tile_size_cells: 128
+  max_ram_mib: 256        # tiles beyond this are spilled to disk
+  spill_dir: null         # null = the system temporary folder
+  layers: [elevation, geometric_cost, semantic_cost, fused_cost]
+  absorb_every: 1         # absorb the generated window every n-th frame (cells leave it only on moves)
+  save_tiles: true        # global_map/ tile set at the end of the run
+  save_npz: true          # whole_drive.npz (every kept layer over the known box) and whole_drive.yaml (nav2)
