@@ -48,6 +48,9 @@ app.command("demo")(demo_command)
 app.command("run")(run_command)
 app.command("dump-config")(dump_config_command)
 app.command("plan")(plan_command)
+from hybridtrav.cli.batch import run_many_command  # noqa: E402
+
+app.command("run-many")(run_many_command)
 from hybridtrav.sim.cli import sim_command  # noqa: E402
 
 app.command("sim")(sim_command)

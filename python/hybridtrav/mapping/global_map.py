@@ -36,6 +36,8 @@ class GlobalMapSettings(BaseModel):
     absorb_every: int = Field(1, ge=1, description="absorb the generated window every n-th frame")
     save_tiles: bool = True
     save_npz: bool = True
+    npz_max_cells: int = Field(25_000_000, ge=1, description="larger known areas get the tile set only "
+                               "(whole_drive.npz and whole_drive.yaml would need all those cells in RAM at once)")
 
     @field_validator("layers")
     @classmethod
@@ -77,6 +79,15 @@ class WholeDriveMap:
     def extract(self, center: tuple[float, float], length: tuple[float, float], layers=None):
         with self._lock:
             return self.map.extract(center, length, layers)
+
+    def known_cell_count(self) -> int:
+        """Cells of the box around every known cell (what extract_known would allocate per layer)."""
+        with self._lock:
+            box = self.map.known_cells
+        if box is None:
+            return 0
+        (x0, y0), (x1, y1) = box
+        return (x1 - x0 + 1) * (y1 - y0 + 1)
 
     def extract_known(self, layers=None):
         """The smallest GridMap holding every known cell; None when nothing was absorbed yet."""

@@ -184,7 +184,11 @@ class RunOutputs:
         settings, written = self.global_map.settings, {}
         if settings.save_tiles:
             written["whole drive tiles"] = self.global_map.save(self.folder / "global_map")
-        if settings.save_npz:
+        cells = self.global_map.known_cell_count()
+        if settings.save_npz and cells > settings.npz_max_cells:
+            log.warning("the whole drive spans %d cells (more than global_map.npz_max_cells = %d): writing the "
+                        "tile set only, not whole_drive.npz/.yaml", cells, settings.npz_max_cells)
+        elif settings.save_npz:
             whole = self.global_map.extract_known()
             if whole is not None:
                 written["whole drive layers"] = save_grid_npz(self.folder / "whole_drive.npz", whole, frame_id="map",

@@ -52,3 +52,4 @@ global_map:               # the whole drive in tiles (mapping/global_map.py, doc
   absorb_every: 1         # absorb the generated window every n-th frame (cells leave it only on moves)
   save_tiles: true        # global_map/ tile set at the end of the run
   save_npz: true          # whole_drive.npz (every kept layer over the known box) and whole_drive.yaml (nav2)
+  npz_max_cells: 25000000  # a larger known area gets the tile set only (the npz needs all its cells in RAM)
