@@ -74,7 +74,8 @@ class OutputSettings(_Section):
     occupied_thresh: float = Field(0.65, gt=0.0, lt=1.0)
     free_thresh: float = Field(0.196, gt=0.0, lt=1.0)
     bags: list[Literal["ros1", "ros2"]] = ["ros1", "ros2"]
-    bag_every: int = Field(5, ge=1, description="write every n-th frame's map into the bags (and the last)")
+    bag_every: int = Field(50, ge=1, description="write every n-th frame's map into the bags (and the last)")
+    bag_compression: bool = Field(True, description="LZ4 chunks (ROS 1), zstd messages (ROS 2)")
     bag_layers: list[str] = [ELEVATION, GEOMETRIC_COST, SEMANTIC_COST, FUSED_COST]
     pictures: bool = Field(False, description="write frames/NNNNNN.png (every pictures_every-th frame)")
     pictures_every: int = Field(1, ge=1, description="with pictures: every n-th frame gets a picture")

@@ -29,7 +29,9 @@ class CostMapBagWriter:
     """Write cost maps frame by frame; a context manager (commits on success, discards on error).
 
     `cost_layer` becomes the OccupancyGrid (nav2 cost conventions); `grid_map_layers` (default: all
-    layers) go into the GridMap message, in grid_map's own index convention.
+    layers) go into the GridMap message, in grid_map's own index convention. `compress`: LZ4 chunks for
+ROS 1, zstd messages for ROS 2 (maps with unknown cells shrink several times). Messages go to disk as
+they are written (the writers keep one chunk in memory), so a long run's memory does not grow.
     """
 
     def __init__(
@@ -41,8 +43,10 @@ class CostMapBagWriter:
         grid_map_topic: str = "/hybridtrav/grid_map",
         frame_id: str = "map",
         grid_map_layers: list[str] | None = None,
+        compress: bool = False,
     ) -> None:
         require_rosbags()
+        self.compress = compress
         self.path = Path(path)
         self.storage = storage or ("ros1" if self.path.suffix == ".bag" else "mcap")
         if self.storage not in STORAGES:
@@ -75,12 +79,18 @@ class CostMapBagWriter:
             from rosbags.rosbag1 import Writer as Ros1Writer
 
             writer = Ros1Writer(temp)
+            if self.compress:  # LZ4 chunks (rosbag and rosbags read them)
+                writer.set_compression(Ros1Writer.CompressionFormat.LZ4)
         else:
             from rosbags.rosbag2 import StoragePlugin
             from rosbags.rosbag2 import Writer as Ros2Writer
 
             plugin = StoragePlugin.MCAP if self.storage == "mcap" else StoragePlugin.SQLITE3
             writer = Ros2Writer(temp, version=9, storage_plugin=plugin)
+            if self.compress:  # zstd per message (ros2 bag and rosbags read it)
+                from rosbags.rosbag2 import CompressionFormat, CompressionMode
+
+                writer.set_compression(CompressionMode.MESSAGE, CompressionFormat.ZSTD)
         writer.open()
         return writer
 

@@ -77,7 +77,8 @@ class RunOutputs:
         for kind in self.settings.bags:
             path = self.folder / ("cost_map.bag" if kind == "ros1" else "cost_map_ros2")
             try:
-                self._bags.append(CostMapBagWriter(path, grid_map_layers=list(self.settings.bag_layers)).__enter__())
+                self._bags.append(CostMapBagWriter(path, grid_map_layers=list(self.settings.bag_layers),
+                                                   compress=self.settings.bag_compression).__enter__())
             except ImportError as error:
                 log.warning("not writing %s: %s", path.name, error)
         if self._render_wanted:  # started now, so that it is ready (imports done) by the first frame

@@ -28,7 +28,8 @@ outputs:
   occupied_thresh: 0.65
   free_thresh: 0.196
   bags: [ros1, ros2]      # cost-map bags to write
-  bag_every: 5            # every n-th frame's map goes into the bags (and the last frame's)
+  bag_every: 50           # every n-th frame's map goes into the bags (and the last frame's): 5 s at 10 Hz
+  bag_compression: true   # LZ4 chunks (ROS 1), zstd messages (ROS 2): about 3x smaller
   bag_layers: [elevation, geometric_cost, semantic_cost, fused_cost]  # grid_map_msgs/GridMap layers
   pictures: false         # frames/NNNNNN.png; `run --pictures-every N` turns them on (demo: every frame)
   pictures_every: 1       # with pictures: every n-th frame
