@@ -38,10 +38,11 @@ def read_back(path: Path):
     return out
 
 
+@pytest.mark.parametrize("compress", [False, True])  # LZ4 chunks (ROS 1) or zstd messages (ROS 2)
 @pytest.mark.parametrize("name, storage", STORAGES)
-def test_cost_map_bag_roundtrip(tmp_path, name, storage):
+def test_cost_map_bag_roundtrip(tmp_path, name, storage, compress):
     grids = [(map_at(0.0), 100.0), (map_at(0.5), 100.1)]
-    path = write_cost_map_bag(tmp_path / name, grids, storage=storage)
+    path = write_cost_map_bag(tmp_path / name, grids, storage=storage, compress=compress)
     messages = read_back(path)
     assert [(t, m) for t, m, _, _ in messages] == [
         ("/hybridtrav/cost_map", "nav_msgs/msg/OccupancyGrid"),
