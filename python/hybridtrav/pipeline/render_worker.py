@@ -21,6 +21,7 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import queue
+import signal
 import threading
 from pathlib import Path
 from typing import Any, Optional
@@ -98,8 +99,21 @@ class RenderWorker:
             self._jobs, self._results = queue.Queue(queue_size), queue.Queue()
             self._worker = threading.Thread(target=_draw_jobs, args=(self._jobs, self._results, args_video, fps),
                                             name="hybridtrav-render", daemon=True)
-        self._worker.start()
+        self._start_ignoring_ctrl_c()
         self._closed = False
+
+    def _start_ignoring_ctrl_c(self) -> None:
+        """Start the worker with SIGINT ignored (a process inherits that from its start on): Ctrl-C
+        reaches the whole process group, but the run decides when to stop (it finishes the frame in
+        hand and closes the video); the worker ends on the None job only."""
+        if isinstance(self._worker, threading.Thread) or threading.current_thread() is not threading.main_thread():
+            self._worker.start()
+            return
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        try:
+            self._worker.start()
+        finally:
+            signal.signal(signal.SIGINT, previous)
 
     def submit(self, job: dict) -> bool:
         """Queue one frame (keys as ``frame_job`` makes them); False if it was dropped (queue full)."""
@@ -120,9 +134,16 @@ class RenderWorker:
             return {}
         self._closed = True
         self._jobs.put(None)
-        try:
-            report = self._results.get(timeout=timeout)
-        except queue.Empty:
+        report = None
+        waited = 0.0
+        while report is None and waited < timeout:  # a worker that died does not keep the run waiting
+            try:
+                report = self._results.get(timeout=1.0)
+            except queue.Empty:
+                waited += 1.0
+                if not self._worker.is_alive():
+                    report = {"error": "the render worker stopped unexpectedly", "video": None}
+        if report is None:
             report = {"error": f"the render worker did not finish within {timeout:.0f} s", "video": None}
         self._worker.join(timeout=10.0)
         report["dropped"] = self.dropped
