@@ -6,7 +6,7 @@ pose advancing: loop k replays the same clouds and images with every pose shifte
 base drive's displacement (plus one step), and stamps continuing at 10 Hz, so the map keeps moving
 over new ground like a real drive (the world repeats, which costs the pipeline the same). Each mode runs
 ``runner.run_frames`` with the default `run` outputs (pictures off, drive.mp4 by the background render
-worker dropping what it cannot draw, compressed bags every 50th frame, the whole-drive map) and the
+worker dropping what it cannot draw, compressed bags every 100th frame, the video every 5th, the whole-drive map) and the
 end-of-run files. Figures per mode: frames/s and the extrapolated time for 6,000 frames; resident memory
 of the run's process (VmRSS, sampled) after 10 % of the frames, at the end, the growth in between and
 the peak; the output folder's size and its extrapolation to 6,000 frames (bags per map written, video
@@ -85,7 +85,7 @@ def output_sizes(out: Path) -> dict[str, float]:
     return sizes
 
 
-def extrapolated_mib(r: dict, frames: int = TARGET_FRAMES, bag_every: int = 50) -> float:
+def extrapolated_mib(r: dict, frames: int = TARGET_FRAMES, bag_every: int = 100) -> float:
     """Bags per map written, video per frame, tiles per frame (distance), plus the fixed files
     (whole_drive.npz/.yaml, which grow with the area, are counted with the tiles' growth rate)."""
     s, n = r["sizes"], r["frames"]
@@ -165,7 +165,7 @@ def run(ctx) -> list[dict]:
                  + f"; bags {r['bag_maps']} maps); video pictures "
                  f"{r['video_pictures']}, dropped by the busy render worker {r['dropped']}"},
                 {"figure": f"{label}: whole-drive map", "value": round(r["map_ram_mib"], 1), "unit": "MiB RAM",
-                 "note": f"{r['tiles']} tiles of 128 cells, 4 layers, {r['frames'] * 0.2:.0f} m driven"},
+                 "note": f"{r['tiles']} tiles of 128 cells, 2 layers, {r['frames'] * 0.2:.0f} m driven"},
             ]
         peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
         rows.append({"figure": "peak RSS of the benchmark process (both modes)", "value": round(peak, 1), "unit": "MiB"})

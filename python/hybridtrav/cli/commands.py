@@ -87,7 +87,7 @@ def _report(summary, path, out: Path) -> None:
 
 
 # the demo is short: every frame gets a picture and a video frame (the run waits for the drawing)
-DEMO_OUTPUTS = {"pictures": True, "render_when_busy": "wait", "bag_every": 5}
+DEMO_OUTPUTS = {"pictures": True, "animation_every": 1, "render_when_busy": "wait", "bag_every": 5}
 
 
 def demo_command(

@@ -74,13 +74,13 @@ class OutputSettings(_Section):
     occupied_thresh: float = Field(0.65, gt=0.0, lt=1.0)
     free_thresh: float = Field(0.196, gt=0.0, lt=1.0)
     bags: list[Literal["ros1", "ros2"]] = ["ros1", "ros2"]
-    bag_every: int = Field(50, ge=1, description="write every n-th frame's map into the bags (and the last)")
+    bag_every: int = Field(100, ge=1, description="write every n-th frame's map into the bags (and the last)")
     bag_compression: bool = Field(True, description="LZ4 chunks (ROS 1), zstd messages (ROS 2)")
     bag_layers: list[str] = [ELEVATION, GEOMETRIC_COST, SEMANTIC_COST, FUSED_COST]
     pictures: bool = Field(False, description="write frames/NNNNNN.png (every pictures_every-th frame)")
     pictures_every: int = Field(1, ge=1, description="with pictures: every n-th frame gets a picture")
     animation: bool = Field(True, description="drive.mp4, the drive at the data's real rate (imageio-ffmpeg)")
-    animation_every: int = Field(1, ge=1, description="draw every n-th frame for the video")
+    animation_every: int = Field(5, ge=1, description="draw every n-th frame for the video (held until the next)")
     video_fps: float = Field(10.0, gt=0.0, description="frame rate of drive.mp4 (pictures keep their stamps)")
     render_when_busy: Literal["drop", "wait"] = Field(
         "drop", description="render queue full: drop the frame's picture (run never waits) or wait")

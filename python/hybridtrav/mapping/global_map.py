@@ -2,7 +2,7 @@
 
 The pipeline's map is a robot-centric window that forgets what it moves away from. ``WholeDriveMap``
 keeps every cell the generated window ever knew, for the layers named in ``GlobalMapSettings.layers``
-(the costs and the elevation by default): the pipeline absorbs each generated window (every
+(the elevation and the fused cost by default): the pipeline absorbs each generated window (every
 ``absorb_every``-th frame; cells leave the window only when it moves, so nothing seen between two
 absorbs is lost unless it left the 40 m window in between). Tiles beyond ``max_ram_mib`` are spilled
 to disk. At the end of a run (pipeline/outputs.py) the map is saved as a tile set (``global_map/``,
@@ -18,7 +18,7 @@ from typing import Optional
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from hybridtrav.layers import ELEVATION, FUSED_COST, GEOMETRIC_COST, SEMANTIC_COST
+from hybridtrav.layers import ELEVATION, FUSED_COST
 
 MANIFEST = "global_map.txt"
 
@@ -32,7 +32,7 @@ class GlobalMapSettings(BaseModel):
     tile_size_cells: int = Field(128, ge=8, le=4096, description="cells per tile side")
     max_ram_mib: float = Field(256.0, gt=0.0, description="tiles in RAM beyond this are spilled to disk")
     spill_dir: Optional[str] = Field(None, description="spill folder parent; None = the system temporary folder")
-    layers: list[str] = Field([ELEVATION, GEOMETRIC_COST, SEMANTIC_COST, FUSED_COST], min_length=1)
+    layers: list[str] = Field([ELEVATION, FUSED_COST], min_length=1)
     absorb_every: int = Field(1, ge=1, description="absorb the generated window every n-th frame")
     save_tiles: bool = True
     save_npz: bool = True

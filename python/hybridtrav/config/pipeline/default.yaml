@@ -28,13 +28,13 @@ outputs:
   occupied_thresh: 0.65
   free_thresh: 0.196
   bags: [ros1, ros2]      # cost-map bags to write
-  bag_every: 50           # every n-th frame's map goes into the bags (and the last frame's): 5 s at 10 Hz
+  bag_every: 100          # every n-th frame's map goes into the bags (and the last frame's): 10 s at 10 Hz
   bag_compression: true   # LZ4 chunks (ROS 1), zstd messages (ROS 2): about 3x smaller
   bag_layers: [elevation, geometric_cost, semantic_cost, fused_cost]  # grid_map_msgs/GridMap layers
   pictures: false         # frames/NNNNNN.png; `run --pictures-every N` turns them on (demo: every frame)
   pictures_every: 1       # with pictures: every n-th frame
   animation: true         # drive.mp4 at the data's real rate, encoded as it goes (needs imageio-ffmpeg)
-  animation_every: 1      # draw every n-th frame for the video
+  animation_every: 5      # draw every n-th frame for the video (2 pictures/s at 10 Hz, each held until the next)
   video_fps: 10.0
   render_when_busy: drop  # render queue full: drop that frame's picture (the run never waits) or wait
   render_queue: 4         # frames waiting to be drawn at most (memory stays flat)
@@ -49,7 +49,7 @@ global_map:               # the whole drive in tiles (mapping/global_map.py, doc
   tile_size_cells: 128
   max_ram_mib: 256        # tiles beyond this are spilled to disk
   spill_dir: null         # null = the system temporary folder
-  layers: [elevation, geometric_cost, semantic_cost, fused_cost]
+  layers: [elevation, fused_cost]  # add geometric_cost, semantic_cost, ... to keep them too (256 KiB/tile each)
   absorb_every: 1         # absorb the generated window every n-th frame (cells leave it only on moves)
   save_tiles: true        # global_map/ tile set at the end of the run
   save_npz: true          # whole_drive.npz (every kept layer over the known box) and whole_drive.yaml (nav2)
