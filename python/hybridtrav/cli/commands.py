@@ -61,8 +61,9 @@ def run_command(
     pose_topic: Optional[str] = typer.Option(None, help="Bags: Odometry/PoseWithCovarianceStamped topic, or 'tf'."),
     rerun: bool = typer.Option(False, help="Also record run.rrd (needs the rerun extra)."),
     overwrite: bool = typer.Option(False, help="Empty --out first if an earlier run wrote it."),
+    pictures_every: int = typer.Option(0, min=0, help="Write frames/NNNNNN.png every N-th frame (0: none)."),
 ) -> None:
-    """Run the hybrid pipeline over a recorded sequence and write the cost maps, pictures and bags.
+    """Run the hybrid pipeline over a recorded sequence and write the cost maps, video and bags.
 
     Exit status: 0 done, 2 bad input (one line says which and why), 130 stopped by Ctrl-C (143 by
     SIGTERM) after finishing the frame in hand, with every output of the frames done readable.
@@ -72,8 +73,10 @@ def run_command(
         at_least_one("--frames", frames)
     except UsageError as error:
         _fail(str(error))
+    if pictures_every:
+        overrides.setdefault("outputs", {}).update(pictures=True, pictures_every=pictures_every)
     if rerun:
-        overrides["outputs"] = {"rerun": True}
+        overrides.setdefault("outputs", {})["rerun"] = True
     topics = {k: v for k, v in dict(cloud_topic=cloud_topic, image_topic=image_topic,
                                     camera_info_topic=camera_info_topic, pose_topic=pose_topic).items() if v}
     summary, path, _ = _replay(path, out, config, overrides, frames, topics=topics, overwrite=overwrite)
@@ -105,6 +108,10 @@ def _exit_if_interrupted(summary) -> None:
         raise typer.Exit(code=128 + summary.signal if summary.signal else INTERRUPTED)
 
 
+# the demo is short: every frame gets a picture and a video frame (the run waits for the drawing)
+DEMO_OUTPUTS = {"pictures": True, "animation_every": 1, "render_when_busy": "wait", "bag_every": 5}
+
+
 def demo_command(
     out: Path = typer.Option(Path("out/demo"), help="Output folder (new or empty; see --overwrite)."),
     frames: int = typer.Option(60, help="Frames of the synthetic drive (10 Hz)."),
@@ -129,7 +136,7 @@ def demo_command(
         simulate_sequence(sequence, SimConfig(seed=seed, frames=frames))
     except KeyboardInterrupt:
         _fail("interrupted while simulating the drive; nothing was run", code=INTERRUPTED)
-    summary, path, goal = _replay(sequence, out, None, overrides, None, overwrite=True, keep=("sequence",))
+    summary, path, goal = _replay(sequence, out, None, {**overrides, "outputs": DEMO_OUTPUTS}, None, overwrite=True, keep=("sequence",))
     report, score, crossings = run_report(summary, path, goal, GroundTruth.load(sequence / "ground_truth.npz"))
     (out / "evaluation.json").write_text(json.dumps(report, indent=1) + "\n")
     _report(summary, path, out)
@@ -155,7 +162,7 @@ def dump_config_command(
 
 
 def plan_command(
-    layers: Path = typer.Argument(..., help="A layers.npz written by `run` or `demo`."),
+    layers: Path = typer.Argument(..., help="A layers.npz or a whole-drive tile set (global_map/) from `run` or `demo`."),
     start: str = typer.Option(..., help="Start 'x,y' or 'x,y,yaw' (metres, radians; map frame): --start=-14,2.7."),
     goal: str = typer.Option(..., help="Goal position 'x,y' (or 'x y') in metres."),
     out: Path = typer.Option(Path("out/plan.png"), help="Picture of the cost map with the path."),
@@ -175,7 +182,12 @@ def plan_command(
     try:
         start_pose, (gx, gy) = _parse_start(start), parse_point("--goal", goal)
         sx, sy = start_pose[:2]
-        grid = load_layers(layers)
+        if layers.is_dir():  # a whole-drive tile set: the part around start and goal
+            from hybridtrav.mapping.global_map import planning_grid
+
+            grid = planning_grid(layers, (sx, sy), (gx, gy))
+        else:
+            grid = load_layers(layers)
         if layer not in grid.layers:
             raise UsageError(f"--layer {layer!r}: {layers} has no such layer; it has {sorted(grid.layers)}")
         for flag, (x, y) in (("--start", (sx, sy)), ("--goal", (gx, gy))):
@@ -194,7 +206,7 @@ def plan_command(
     out.parent.mkdir(parents=True, exist_ok=True)
     title = f"planned path ({outcome.length:.1f} m)" if outcome.ok else f"no path: {outcome.status.replace('_', ' ')}"
     render_frame(out, cost_view(grid, layer), robot_pose=start_pose, path_xy=outcome.positions if outcome.ok else None,
-                 goal_xy=(gx, gy), title=title)
+                 goal_xy=(gx, gy), title=title, start_xy=(sx, sy))
     if not outcome.ok:
         _fail(f"no drivable path from ({sx:g}, {sy:g}) to ({gx:g}, {gy:g}) on layer {layer}: {outcome.message}"
               f"; picture {out}", code=1)

@@ -162,7 +162,7 @@ def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = 
         log.info("loading the segmentation model %s ...", config.segmentation.model or "(the shipped demo model)")
     pipeline = Pipeline(config)
     folder.claim(source_path)
-    outputs = RunOutputs(out, config.outputs)
+    outputs = RunOutputs(out, config.outputs, global_map=pipeline.global_map)
     if on_start is not None:
         on_start(frame_count(frames, max_frames))
     # signals stay caught until the end-of-run files are written (run_frames reports the interrupt)
