@@ -165,13 +165,13 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
                     segmenter_seeds: Optional[dict[str, Sequence[int]]] = None):
     """Evaluate every segmenter on every world; returns ``WorldsResults`` (written to ``out_dir`` when given).
 
-    ``plan`` is the planning function (``worlds_planning.python_planner`` by default; swap in
+    ``plan`` is the planning function (``worlds_planning.footprint_planner`` by default; swap in
     another planner with the same signature). ``heldout`` lists the seeds marked held-out in the tables.
     ``segmenter_seeds`` restricts a segmenter to some of the seeds (e.g. ERFNet, which costs 5-30 s
     per frame on a loaded 2-core machine, to the worlds whose masks are cached); the tables say how
     many worlds each aggregate covers.
     """
-    from hybridtrav.evaluation.worlds_planning import plan_world, python_planner
+    from hybridtrav.evaluation.worlds_planning import footprint_planner, plan_world
     from hybridtrav.evaluation.worlds_report import WorldsResults
 
     seeds = [int(s) for s in seeds]
@@ -204,7 +204,7 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
                 camera_seen = np.isfinite(np.array(grid["semantic_cost"]))
             seen = camera_seen if camera_seen is not None else np.zeros(grid.shape, dtype=bool)
             scores = score_world(grid, on_grid, seen, geometric)
-            planner = plan or python_planner(config)
+            planner = plan or footprint_planner(config)
             plan_row = plan_world(grid, pose, on_grid, truth, config, planner)
             rows.append(WorldRow(seed, name, seed in heldout, scores["lidar"], scores["lidar_camera"],
                                  scores["misses"], scores["false_lethal_causes"], plan_row,

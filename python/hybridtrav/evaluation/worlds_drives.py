@@ -97,7 +97,7 @@ def run_drive(sequence: Path, segmenter: str, robot: str = "warthog"):
     summary = run_frames(open_source(sequence), pipeline, None, None)
     if summary.last is None:
         raise ValueError(f"{sequence}: no frames")
-    return summary.last.grid, summary.last.T_map_lidar, config
+    return summary.last.grid, summary.last.robot_pose(), config  # the body pose (x, y, yaw)
 
 
 def truth_of_world(seed: int, robot: str = "warthog"):

@@ -6,13 +6,15 @@ every segmenter, and the planned path judged on the *true* cost map.
   it), and whose exact footprint is free on the true map (``planning.goal.goal_ahead``);
 * ``true_path``: whether the planner finds a path on the true cost map between them; its cost is
   the optimum the planned path is compared with;
-* the planned path (on ``fused_cost``) is re-costed on the true map with the planner's own step cost
-  (``distance * (1 + cost_weight * mean true cost under the footprint)``), and its points on truly
-  lethal cells are counted.
+* the planned path (on ``fused_cost``) and the optimal one are both re-costed on the true map with the
+  planner's own step cost (``distance * (1 + cost_weight * mean true cost under the oriented
+  footprint)``, ``true_cost_of_poses``), and the planned path's points on truly lethal cells are
+  counted.
 
-The planner is a function ``plan(grid, layer, start_xy, goal_cell) -> (PlannedPath | None, reason)``;
-``python_planner`` wraps today's Python A*. When the C++ footprint planner lands, pass a function
-with the same signature to ``evaluate_worlds(plan=...)`` (or change the default here).
+The planner is a function ``plan(grid, layer, start_pose, goal_xy) -> PlanOutcome``;
+``footprint_planner`` is the C++ state-lattice planner with the robot's oriented footprint
+(planning/planner.py). The optimum on the true map is planned with ``heuristic_weight`` 1 (A*, not
+weighted A*), the map's path with the configured settings.
 """
 
 from __future__ import annotations
@@ -23,33 +25,19 @@ from typing import Callable, Optional
 import numpy as np
 
 GOAL_DISTANCE_M = 15.0
-PlanFunction = Callable[..., tuple]
+PlanFunction = Callable[..., "PlanOutcome"]  # noqa: F821
 
 
-def python_planner(config) -> PlanFunction:
-    """Today's planner: disc A* on the layer, then the exact footprint re-check of every pose."""
-    from hybridtrav.pipeline.build import make_footprint_checker
-    from hybridtrav.planning.planner import PlannerConfig, footprint_costs
-    from hybridtrav.planning.goal import plan_on_grid
+def footprint_planner(config, **overrides) -> PlanFunction:
+    """The state-lattice planner with the configured settings (``overrides`` replace some)."""
+    from hybridtrav.planning.planner import plan_on_grid
 
-    settings = PlannerConfig(**config.planner.model_dump())
-    checker = make_footprint_checker(config)
+    settings = config.planner.model_copy(update=overrides) if overrides else config.planner
 
-    def plan(grid, layer: str, start_xy, goal_cell):
-        blocked, _ = footprint_costs(np.array(grid[layer]), grid.resolution, settings)
-        start = grid.index_of(*start_xy)
-        if blocked[start]:
-            return None, "start blocked"
-        if blocked[tuple(goal_cell)]:
-            return None, "goal blocked"
-        path = plan_on_grid(grid, start_xy, tuple(goal_cell), settings, checker, layer=layer)
-        if path is not None:
-            return path, "ok"
-        loose = plan_on_grid(grid, start_xy, tuple(goal_cell), settings, None, layer=layer)
-        return None, "no path" if loose is None else "rejected by the footprint re-check"
+    def plan(grid, layer: str, start_pose, goal_xy):
+        return plan_on_grid(grid, layer, tuple(start_pose), tuple(goal_xy), settings)
 
     plan.settings = settings
-    plan.checker = checker
     return plan
 
 
@@ -59,54 +47,66 @@ def _set_layer(grid, name: str, values: np.ndarray) -> None:
     grid[name] = values.astype(np.float32)
 
 
-def true_cost_of_path(cells: np.ndarray, resolution: float, mean_true: np.ndarray, cost_weight: float) -> float:
-    """The planner's step cost summed along ``cells`` (row, col) with the true mean footprint cost."""
-    total = 0.0
-    for (r0, c0), (r1, c1) in zip(cells[:-1], cells[1:]):
-        step = resolution * math.hypot(int(r1) - int(r0), int(c1) - int(c0))
-        total += step * (1.0 + cost_weight * float(mean_true[r1, c1]))
-    return total
+def true_cost_of_poses(positions: np.ndarray, mean_costs: np.ndarray, cost_weight: float) -> float:
+    """The planner's step cost summed along ``positions`` (N, 2): each step's length times
+    ``1 + cost_weight * mean_costs[i]`` of the pose it reaches."""
+    steps = np.hypot(*np.diff(np.asarray(positions, dtype=np.float64), axis=0).T)
+    return float(np.sum(steps * (1.0 + cost_weight * np.asarray(mean_costs, dtype=np.float64)[1:])))
 
 
-def plan_world(grid, T_map_lidar: np.ndarray, on_grid: dict, truth, config, plan: PlanFunction,
+def footprint_means(grid, true_cost: np.ndarray, poses: np.ndarray, settings) -> tuple[np.ndarray, np.ndarray]:
+    """Per pose (x, y, yaw): the mean true cost under the oriented footprint (unknown cells at
+    ``unknown_cost``) and whether a truly lethal cell lies under it."""
+    half = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]], dtype=np.float64) * 0.5 * np.array(
+        [settings.footprint_length, settings.footprint_width])
+    means, lethal = np.zeros(len(poses)), np.zeros(len(poses), dtype=bool)
+    for i, (x, y, yaw) in enumerate(poses):
+        c, s = math.cos(yaw), math.sin(yaw)
+        corners = half @ np.array([[c, s], [-s, c]]) + np.array([x, y])
+        cells = np.asarray(grid.cells_in_polygon(corners))
+        if not len(cells):
+            continue
+        values = true_cost[cells[:, 0], cells[:, 1]]
+        filled = np.where(np.isfinite(values), values, settings.unknown_cost)
+        means[i], lethal[i] = float(filled.mean()), bool((filled >= settings.lethal_cost).any())
+    return means, lethal
+
+
+def plan_world(grid, pose: tuple[float, float, float], on_grid: dict, truth, config, plan: PlanFunction,
                goal_distance: float = GOAL_DISTANCE_M) -> dict:
-    """Plan on the map and on the truth between the same start and goal; the figures of the docstring."""
-    from hybridtrav.pipeline.outputs import robot_pose_2d
-    from hybridtrav.planning.planner import PlannerConfig, footprint_costs
-    from hybridtrav.planning.goal import footprint_predicate, goal_ahead
+    """Plan on the map and on the truth between the same start and goal; the figures of the docstring.
+    ``pose`` is the robot body's (x, y, yaw) at the last frame."""
+    from hybridtrav.planning.goal import goal_ahead
 
-    settings = getattr(plan, "settings", None) or PlannerConfig(**config.planner.model_dump())
+    settings = getattr(plan, "settings", None) or config.planner
+    optimal_plan = footprint_planner(config, heuristic_weight=1.0)
     true_cost = on_grid["cost"].astype(np.float32)
     seen = np.isfinite(np.array(grid["geometric_cost"]))
     _set_layer(grid, "true_cost", true_cost)
     _set_layer(grid, "true_cost_seen", np.where(seen, true_cost, np.nan))
-    pose = robot_pose_2d(T_map_lidar)
-    checker = getattr(plan, "checker", None)
-    acceptable = None
-    if checker is not None:
-        ok = footprint_predicate(grid, checker, layer="true_cost")
-        acceptable = lambda r, c: ok(r, c, pose[2])  # noqa: E731
     row: dict = {"status": "no goal", "true_path": False, "true_reason": "no goal", "goal_xy": None,
                  "length_m": None, "cost_ratio": None, "points_on_true_lethal": None, "poses_blocked_on_truth": None}
     if not grid.contains_position(pose[0], pose[1]):
         row["status"] = row["true_reason"] = "robot outside the map"
         return row
-    goal = goal_ahead(grid, pose, goal_distance, settings, layer="true_cost_seen", acceptable=acceptable)
+    goal, _ = goal_ahead(grid, pose, goal_distance, optimal_plan.settings, layer="true_cost_seen")
     if goal is None:
         return row
-    row["goal_xy"] = [float(v) for v in grid.position_of(*goal)]
-    optimal, row["true_reason"] = plan(grid, "true_cost", pose[:2], goal)
-    row["true_path"] = optimal is not None
-    path, row["status"] = plan(grid, "fused_cost", pose[:2], goal)
-    if path is None:
+    row["goal_xy"] = [float(v) for v in goal]
+    optimal = optimal_plan(grid, "true_cost", pose, goal)
+    row["true_path"], row["true_reason"] = optimal.ok, optimal.status
+    path = plan(grid, "fused_cost", pose, goal)
+    row["status"] = "ok" if path.ok else path.status
+    if not path.ok:
         return row
-    blocked_true, mean_true = footprint_costs(true_cost, grid.resolution, settings)
     cells = np.asarray(path.cells)
+    means, blocked = footprint_means(grid, true_cost, path.poses, settings)
     row["length_m"] = float(path.length)
     row["points_on_true_lethal"] = int(on_grid["lethal"][cells[:, 0], cells[:, 1]].sum())
-    row["poses_blocked_on_truth"] = int(blocked_true[cells[:, 0], cells[:, 1]].sum())
-    if optimal is not None:
-        planned = true_cost_of_path(cells, grid.resolution, mean_true, settings.cost_weight)
-        best = true_cost_of_path(np.asarray(optimal.cells), grid.resolution, mean_true, settings.cost_weight)
+    row["poses_blocked_on_truth"] = int(blocked.sum())
+    if optimal.ok:
+        best_means, _ = footprint_means(grid, true_cost, optimal.poses, settings)
+        planned = true_cost_of_poses(path.positions, means, settings.cost_weight)
+        best = true_cost_of_poses(optimal.positions, best_means, settings.cost_weight)
         row["cost_ratio"] = planned / best if best > 0 else None
     return row

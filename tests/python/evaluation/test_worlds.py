@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 from hybridtrav.evaluation.worlds import evaluate_worlds, score_cells, sequence_for
-from hybridtrav.evaluation.worlds_planning import true_cost_of_path
+from hybridtrav.evaluation.worlds_planning import true_cost_of_poses
 
 
 def test_score_cells_by_hand():
@@ -31,12 +31,11 @@ def test_score_cells_by_hand():
 
 
 def test_true_cost_of_a_path_by_hand():
-    mean = np.full((5, 5), 0.1)
-    mean[1, 1] = 0.5
-    cells = np.array([[0, 0], [1, 1], [1, 2]])
-    # diagonal 0.1 sqrt(2) m into a 0.5 cell, then 0.1 m into a 0.1 cell, weight 10
+    positions = np.array([[0.0, 0.0], [0.1, 0.1], [0.2, 0.1]])
+    means = np.array([0.1, 0.5, 0.1])  # mean true cost under the footprint at each pose
+    # diagonal 0.1 sqrt(2) m into a 0.5 pose, then 0.1 m into a 0.1 pose, weight 10
     expected = 0.1 * math.sqrt(2) * (1 + 10 * 0.5) + 0.1 * (1 + 10 * 0.1)
-    assert true_cost_of_path(cells, 0.1, mean, 10.0) == pytest.approx(expected)
+    assert true_cost_of_poses(positions, means, 10.0) == pytest.approx(expected)
 
 
 @pytest.mark.parametrize("kwargs, match", [
