@@ -50,7 +50,12 @@ class SegmentationWrapper(nn.Module):
     """uint8 RGB image -> uint8 raw-id mask; see the module docstring for every step."""
 
     def __init__(
-        self, net: nn.Module, model_name: str, input_width: int, input_height: int
+        self,
+        net: nn.Module,
+        model_name: str,
+        input_width: int,
+        input_height: int,
+        channels_last: bool = True,
     ) -> None:
         super().__init__()
         if input_width % 8 or input_height % 8:
@@ -62,6 +67,8 @@ class SegmentationWrapper(nn.Module):
         self.model_name = model_name
         self.input_width = int(input_width)
         self.input_height = int(input_height)
+        # NCHW input is a variant that the autotuner times (segmentation/autotune.py).
+        self.channels_last = bool(channels_last)
         self.num_classes = NUM_TRAIN_CLASSES
         self.class_names = list(TRAIN_CLASS_NAMES)
         self.register_buffer(
@@ -91,7 +98,11 @@ class SegmentationWrapper(nn.Module):
                 align_corners=False,
                 antialias=True,
             )
-        x = x.to(self.dtype_probe.dtype).contiguous(memory_format=torch.channels_last)
+        x = x.to(self.dtype_probe.dtype)
+        if self.channels_last:
+            x = x.contiguous(memory_format=torch.channels_last)
+        else:
+            x = x.contiguous()
         ids = self.net(x).argmax(dim=1, keepdim=True).float()
         if out_height != self.input_height or out_width != self.input_width:
             ids = F.interpolate(ids, size=[out_height, out_width], mode="nearest-exact")

@@ -81,10 +81,13 @@ def _read_metadata(path: Path) -> dict:
 class TorchScriptSegmenter:
     """A segmenter backed by an exported TorchScript file.
 
-    ``precision``: ``auto`` (bfloat16 on CPUs with native support, else float32), ``bf16`` or
-    ``fp32``; ``device``: ``cpu`` or ``cuda[:i]`` (on CUDA the float32 module runs as exported);
-    ``num_threads``: torch CPU threads (default: all cores this process may use); ``optimize=False``
-    runs the module exactly as loaded; ``warmup`` untimed runs at the network size let the
+    ``optimize=True`` times the variants that build on this machine and keeps the fastest, never
+    slower than the module as loaded (:mod:`hybridtrav.segmentation.autotune`; ``tuning`` holds
+    the report); ``optimize=False`` runs the module exactly as loaded. ``precision``: ``auto``
+    (fp32 variants, bfloat16 where the CPU has it, int8 when ``int8_frames`` calibration frames
+    are given and agree), ``fp32``, ``bf16`` or ``int8``; ``device``: ``cpu`` or ``cuda[:i]``
+    (float32 and half precision timed); ``num_threads``: the most CPU threads to try (default:
+    all cores this process may use); ``warmup`` untimed runs at the network size let the
     TorchScript profiling executor specialise the graph before real frames arrive. Metadata (``model_name``, ``input_size`` (w, h),
     ``class_names``, ``train_to_raw``) comes from the file.
     """
@@ -97,11 +100,14 @@ class TorchScriptSegmenter:
         num_threads: int | None = None,
         optimize: bool = True,
         warmup: int = 2,
+        int8_frames: Sequence[np.ndarray] | None = None,
     ) -> None:
         import torch
 
-        from hybridtrav.segmentation.cpu_inference import choose_threads, optimize_for_cpu
+        from hybridtrav.segmentation.variants import pick_variant
+        from hybridtrav.segmentation.cpu_inference import choose_threads
         from hybridtrav.segmentation.export import FORMAT
+        from hybridtrav.segmentation.model_check import check_class_table
 
         self.path = Path(path)
         meta = _read_metadata(self.path)
@@ -109,6 +115,7 @@ class TorchScriptSegmenter:
             raise ValueError(
                 f"{self.path}: unsupported model format {meta.get('format')!r}, expected {FORMAT!r}"
             )
+        check_class_table(meta, self.path)
         try:
             module = torch.jit.load(str(self.path), map_location="cpu")
         except (
@@ -123,9 +130,13 @@ class TorchScriptSegmenter:
         self.train_to_raw = np.asarray(meta["train_to_raw"], dtype=np.uint8)
         self.device = torch.device(device)
         self.num_threads = choose_threads(num_threads)
-        self.precision = "fp32"
-        if self.device.type == "cpu" and optimize:
-            module, self.precision = optimize_for_cpu(module, precision)
+        self.precision, self.tuning = "fp32", None
+        if optimize:
+            module, self.tuning = pick_variant(
+                lambda: torch.jit.load(str(self.path), map_location="cpu"),
+                module, self.device, precision, num_threads, int8_frames, self.input_size,
+            )  # fmt: skip
+            self.precision, self.num_threads = self.tuning.precision, self.tuning.threads
         else:
             module = module.to(self.device).eval()
         self._module = module

@@ -1,0 +1,126 @@
+"""An int8 variant of an exported ERFNet (PyTorch x86 quantisation, FX graph mode), and its check.
+
+``quantize_int8(module, calibration)`` rebuilds the eager ERFNet from the weights inside an exported
+TorchScript file, quantises it statically for the x86 backend (per-channel int8 weights, per-tensor
+uint8 activations whose ranges come from the calibration frames; Conv+BatchNorm+ReLU fused), wraps
+it in the same preprocessing as the export (so it takes the same uint8 image and gives the same
+raw-id mask) and scripts it. ``pixel_agreement`` is the fraction of pixels on which two segmenters give the
+same id, over a set of frames. An int8 model is worth using only where its masks agree with fp32's
+on held-out frames (``MIN_AGREEMENT``); :mod:`hybridtrav.segmentation.autotune` checks that before
+it times the variant.
+"""
+
+from __future__ import annotations
+
+import copy
+import warnings
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import torch
+from torch import nn
+
+__all__ = ["MIN_AGREEMENT", "quantize_int8", "pixel_agreement", "int8_supported"]
+
+MIN_AGREEMENT = 0.98  # fraction of pixels on which int8 and fp32 must give the same class
+
+
+def int8_supported() -> bool:
+    """True when this torch build has the x86 (fbgemm/oneDNN) quantised kernels."""
+    return "x86" in torch.backends.quantized.supported_engines
+
+
+class _Body(nn.Module):
+    """ERFNet's encoder and decoder without the input-shape check (FX cannot trace the check)."""
+
+    def __init__(self, net: nn.Module) -> None:
+        super().__init__()
+        self.encoder = net.encoder
+        self.decoder = net.decoder
+
+    # No annotations: FX prints them into its generated code as names TorchScript cannot resolve.
+    def forward(self, x):  # noqa: ANN001, ANN201
+        return self.decoder(self.encoder(x))
+
+
+def _eager_erfnet(module: torch.jit.ScriptModule) -> nn.Module:
+    from hybridtrav.segmentation.erfnet import ERFNet
+
+    if getattr(module, "model_name", None) != "erfnet":
+        name = getattr(module, "model_name", "?")
+        raise ValueError(f"the int8 path is for ERFNet models, this one is {name!r}")
+    state = {k: v.float() for k, v in module.net.state_dict().items()}
+    net = ERFNet(int(module.num_classes))
+    net.load_state_dict(state)
+    return _Body(net).eval()
+
+
+def quantize_int8(
+    module: torch.jit.ScriptModule, calibration: Sequence[np.ndarray]
+) -> torch.jit.ScriptModule:
+    """The int8 TorchScript twin of the exported ERFNet ``module`` (see the module docstring).
+
+    ``calibration``: (H, W, 3) uint8 RGB frames like those the model will see (a few suffice).
+    Raises ValueError for a non-ERFNet model or no frames, RuntimeError where this torch has no
+    x86 quantised kernels.
+    """
+    from torch.ao.quantization import QConfig, QConfigMapping
+    from torch.ao.quantization.observer import MinMaxObserver, PerChannelMinMaxObserver
+    from torch.ao.quantization.quantize_fx import convert_fx, prepare_fx
+
+    from hybridtrav.segmentation.export import SegmentationWrapper
+
+    if not calibration:
+        raise ValueError("quantize_int8 needs at least one calibration frame")
+    if not int8_supported():
+        raise RuntimeError("this torch build has no x86 quantised kernels")
+    torch.backends.quantized.engine = "x86"
+    body = _eager_erfnet(module)
+    width, height = int(module.input_width), int(module.input_height)
+    # MinMax observers: the histogram observer of the default mapping costs about a minute per
+    # frame on a 2-core CPU and gave no better agreement on the synthetic frames.
+    activation = MinMaxObserver.with_args(dtype=torch.quint8, reduce_range=True)
+    per_channel = QConfig(
+        activation=activation,
+        weight=PerChannelMinMaxObserver.with_args(
+            dtype=torch.qint8, qscheme=torch.per_channel_symmetric
+        ),
+    )
+    # The quantised transposed convolution takes per-tensor weights only.
+    per_tensor = QConfig(
+        activation=activation,
+        weight=MinMaxObserver.with_args(dtype=torch.qint8, qscheme=torch.per_tensor_symmetric),
+    )
+    mapping = QConfigMapping().set_global(per_channel)
+    mapping = mapping.set_object_type(nn.ConvTranspose2d, per_tensor)
+    example = (torch.zeros(1, 3, height, width),)
+    with warnings.catch_warnings():  # FX quantisation is deprecated upstream in favour of torchao
+        warnings.simplefilter("ignore")
+        prepared = prepare_fx(copy.deepcopy(body), mapping, example)
+        calibrating = SegmentationWrapper(prepared, "erfnet", width, height).eval()
+        with torch.inference_mode():
+            for frame in calibration:
+                calibrating(torch.from_numpy(np.ascontiguousarray(frame)))
+        quantized = convert_fx(prepared)
+        wrapper = SegmentationWrapper(quantized, "erfnet", width, height).eval()
+        return torch.jit.script(wrapper)
+
+
+def pixel_agreement(
+    reference: Callable[..., torch.Tensor],
+    candidate: Callable[..., torch.Tensor],
+    frames: Sequence[np.ndarray],
+) -> float:
+    """Fraction of pixels, over all ``frames``, where both modules' raw-id masks are equal."""
+    if not frames:
+        raise ValueError("pixel_agreement needs at least one frame")
+    same = total = 0
+    with torch.inference_mode():
+        for frame in frames:
+            image = torch.from_numpy(np.ascontiguousarray(frame))
+            a, b = reference(image, 0, 0), candidate(image, 0, 0)
+            if a.shape != b.shape:
+                raise ValueError(f"masks differ in shape: {tuple(a.shape)} vs {tuple(b.shape)}")
+            same += int((a == b).sum())
+            total += a.numel()
+    return same / total
