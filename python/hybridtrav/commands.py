@@ -42,6 +42,9 @@ def replay(source_path: Path, out: Path, config_path: Optional[Path], overrides:
     config = load_pipeline_config(config_path, overrides)
     frames = open_source(source_path, topics)
     pipeline = Pipeline(config)
+    from hybridtrav.segmentation.domain_warning import warn_if_out_of_domain
+
+    warn_if_out_of_domain(pipeline.segmenter, source_path)
     total = min(len(frames), max_frames) if hasattr(frames, "__len__") and max_frames else (
         len(frames) if hasattr(frames, "__len__") else max_frames)
     outputs = RunOutputs(out, config.outputs)

@@ -63,7 +63,11 @@ def build_pipeline(params: NodeParams) -> Any:
     overrides = dict(params.config_overrides)
     if params.generation_period is not None:
         overrides.setdefault("live", {})["generation_period"] = params.generation_period
-    return Pipeline(load_pipeline_config(params.config, overrides))
+    pipeline = Pipeline(load_pipeline_config(params.config, overrides))
+    from hybridtrav.segmentation.domain_warning import warn_if_out_of_domain
+
+    warn_if_out_of_domain(pipeline.segmenter, None)  # live topics are not the simulator's
+    return pipeline
 
 
 class CostMapNode:
