@@ -56,6 +56,16 @@ class Appearance:
         self.fine = _periodic_noise(rng, TILE, 0.6)
         self.coarse = _periodic_noise(rng, TILE, 1.4)
         self.clouds = _periodic_noise(rng, TILE, 1.6)
+        # The look of the world; sim/randomize.py replaces these for domain randomisation.
+        self.looks = CLASS_LOOK
+        self.bark = _BARK
+        self.default_look = _DEFAULT
+        self.sun = SUN
+        self.ambient, self.direct = 0.38, 0.72
+        self.horizon, self.zenith = HORIZON, ZENITH
+        self.haze_m, self.haze_colour = 450.0, HORIZON
+        self.cloud_threshold, self.cloud_cover = 0.1, 0.8
+        self.cloud_colour = np.array([236.0, 238.0, 242.0])
 
     @staticmethod
     def _sample(tile: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -77,27 +87,26 @@ class Appearance:
                 m = (class_id == cid) & (bark == is_bark)
                 if not m.any():
                     continue
-                base, alt, amp, fine_m, coarse_m = (
-                    _BARK if is_bark and cid == 4 else CLASS_LOOK.get(int(cid), _DEFAULT)
-                )
+                look = self.looks.get(int(cid), self.default_look)
+                base, alt, amp, fine_m, coarse_m = self.bark if is_bark and cid == 4 else look
                 mix = 0.5 + 0.5 * self._sample(self.coarse, su[m] / coarse_m, sv[m] / coarse_m)
                 grain = self._sample(self.fine, su[m] / fine_m, sv[m] / fine_m)
                 colour = np.asarray(base) * (1 - mix[:, None]) + np.asarray(alt) * mix[:, None]
                 fade = np.exp(-distance[m] / 30.0)
                 rgb[m] = colour * (1.0 + amp * grain * fade)[:, None]
-        light = 0.38 + 0.72 * np.clip(normal @ SUN, 0.0, None)
+        light = self.ambient + self.direct * np.clip(normal @ self.sun, 0.0, None)
         rgb *= light[:, None]
-        haze = 1.0 - np.exp(-distance / 450.0)
-        return rgb * (1 - haze[:, None]) + HORIZON * haze[:, None]
+        haze = 1.0 - np.exp(-distance / self.haze_m)
+        return rgb * (1 - haze[:, None]) + self.haze_colour * haze[:, None]
 
     def sky(self, directions: np.ndarray) -> np.ndarray:
         """(N, 3) float RGB of the sky seen along world directions (gradient plus clouds)."""
         up = np.clip(directions[:, 2], 0.0, 1.0)
         g = np.clip(up / 0.6, 0.0, 1.0) ** 0.7
-        rgb = HORIZON * (1 - g[:, None]) + ZENITH * g[:, None]
+        rgb = self.horizon * (1 - g[:, None]) + self.zenith * g[:, None]
         scale = 1.0 / (up + 0.08)
         c = self._sample(
             self.clouds, directions[:, 0] * scale * 40.0, directions[:, 1] * scale * 40.0
         )
-        cover = np.clip((c - 0.1) * 2.5, 0.0, 1.0)[:, None] * 0.8
-        return rgb * (1 - cover) + np.array([236.0, 238.0, 242.0]) * cover
+        cover = np.clip((c - self.cloud_threshold) * 2.5, 0.0, 1.0)[:, None] * self.cloud_cover
+        return rgb * (1 - cover) + self.cloud_colour * cover

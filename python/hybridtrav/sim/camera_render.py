@@ -104,12 +104,21 @@ def render(
     rng: np.random.Generator,
     max_range: float = 400.0,
     pixel_noise: float = 2.5,
+    rays: np.ndarray | None = None,
 ) -> Rendering:
-    """Render the view from the camera pose ``t_world_camera`` (4x4): texture, shading, sky, labels."""
+    """Render the view from the camera pose ``t_world_camera`` (4x4): texture, shading, sky, labels.
+
+    ``rays``: camera-frame unit rays per pixel instead of the pinhole's (a distorted lens,
+    sim/lens.py)."""
     t_world_camera = np.asarray(t_world_camera, dtype=np.float64)
     if t_world_camera.shape != (4, 4):
         raise ValueError(f"t_world_camera must be a 4x4 matrix, got shape {t_world_camera.shape}")
-    dirs = camera.pixel_rays() @ t_world_camera[:3, :3].T
+    rays = camera.pixel_rays() if rays is None else rays
+    if rays.shape != (camera.width * camera.height, 3):
+        raise ValueError(
+            f"rays must have shape ({camera.width * camera.height}, 3), got {rays.shape}"
+        )
+    dirs = rays @ t_world_camera[:3, :3].T
     hits = world.raycast(t_world_camera[:3, 3], dirs, max_range, grid=(camera.height, camera.width))
     n = len(dirs)
     rgb = np.zeros((n, 3))

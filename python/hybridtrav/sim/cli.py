@@ -25,12 +25,30 @@ def sim_command(
     ] = 0.0,
     velodyne: Annotated[bool, typer.Option("--velodyne", help="Also write VLP-32C scans.")] = False,
     workers: Annotated[int, typer.Option("--workers", min=1, help="Frame worker processes.")] = 2,
+    appearance: Annotated[
+        str,
+        typer.Option(
+            "--appearance",
+            help="Camera look: default, randomized (domain randomisation, for training data) "
+            "or shift (a fixed other look, for domain-shift evaluation).",
+        ),
+    ] = "default",
+    randomize_appearance: Annotated[
+        bool, typer.Option("--randomize-appearance", help="Same as --appearance randomized.")
+    ] = False,
 ) -> None:
     """Simulate a drive through a procedural off-road world and write it in the RELLIS-3D layout."""
     from rich.progress import Progress
 
     from hybridtrav.sim.sequence import SimConfig, simulate_sequence
 
+    if randomize_appearance:
+        if appearance not in ("default", "randomized"):
+            typer.echo(
+                f"[ERROR] --randomize-appearance contradicts --appearance {appearance}", err=True
+            )
+            raise typer.Exit(code=2)
+        appearance = "randomized"
     config = SimConfig(
         seed=seed,
         frames=frames,
@@ -41,6 +59,7 @@ def sim_command(
         dropout=dropout,
         velodyne=velodyne,
         workers=workers,
+        appearance=appearance,
     )
     try:
         with Progress(transient=True) as bar:

@@ -17,7 +17,9 @@ from hybridtrav.sim.camera_render import PinholeCamera, render
 from hybridtrav.sim.drive import drive_poses, simulate_odometry, stamps
 from hybridtrav.sim.geometry import euler_from_rotation
 from hybridtrav.sim.ground_truth import RobotLimits, traversability_truth
+from hybridtrav.sim.lens import camera_mount, distorted_rays
 from hybridtrav.sim.lidar import os1_64, scan, vlp_32c
+from hybridtrav.sim.randomize import apply_look, photometric, style_for
 from hybridtrav.sim.world import World
 from hybridtrav.sim.world_gen import generate_world
 
@@ -38,6 +40,7 @@ class SimConfig:
     dropout: float = 0.0
     velodyne: bool = False
     workers: int = 2
+    appearance: str = "default"  # default | randomized | shift (sim/randomize.py)
 
 
 # Read by the frame workers; set before they fork so the world is shared copy-on-write.
@@ -48,7 +51,10 @@ def _render_frame(k: int) -> int:
     """Render, scan and write frame ``k``; its noise comes from its own Generator (order-free)."""
     j = _JOB
     rng = np.random.default_rng([j["seed"], 3, k])
-    view = render(j["world"], j["camera"], j["t_cam"][k], j["appearance"], rng)
+    view = render(j["world"], j["camera"], j["t_cam"][k], j["appearance"], rng, rays=j["rays"])
+    photo = j["style"].photo(k)
+    if photo is not None:  # its own Generator: the LIDAR noise below stays the same
+        view.rgb = photometric(view.rgb, photo, j["style"].frame_rng(k))
     os1_scan = scan(j["world"], j["os1"], j["t_lidar"][k], rng)
     vel_scan = (
         scan(j["world"], j["vel"], j["t_lidar"][k] @ _t_lidar_velodyne(), rng) if j["vel"] else None
@@ -67,6 +73,7 @@ def simulate_sequence(
     out = Path(out)
     if out.exists() and not out.is_dir():
         raise FileExistsError(f"--out {out} exists and is not a folder")
+    style = style_for(config.appearance, config.seed)  # ValueError for an unknown preset, early
     t_start = time.perf_counter()
     if world is None:
         world = generate_world(config.seed, config.size, config.resolution)
@@ -75,14 +82,18 @@ def simulate_sequence(
         raise ValueError(f"workers must be >= 1, got {config.workers}")
     rng = np.random.default_rng([config.seed, 1])
     appearance = Appearance(np.random.default_rng([config.seed, 2]))
+    if style.look is not None:
+        apply_look(appearance, style.look)
+    t_body_camera, t_lidar_camera = camera_mount(style.camera)
     camera = PinholeCamera.rellis().scaled(config.width, config.height)
+    rays = distorted_rays(camera, style.camera.k1, style.camera.k2)
     os1 = os1_64(range_noise=config.range_noise, dropout=config.dropout)
     vel = (
         vlp_32c(range_noise=config.range_noise, dropout=config.dropout) if config.velodyne else None
     )
     body = drive_poses(world, config.frames, config.speed, config.rate_hz)
     times = stamps(config.frames, config.rate_hz)
-    t_lidar, t_cam = body @ mount.t_body_lidar(), body @ mount.t_body_camera()
+    t_lidar, t_cam = body @ mount.t_body_lidar(), body @ t_body_camera
     odom, cov = simulate_odometry(body, rng)
     t_frames = time.perf_counter()
     _JOB.clear()
@@ -91,6 +102,8 @@ def simulate_sequence(
         world=world,
         camera=camera,
         appearance=appearance,
+        style=style,
+        rays=rays,
         os1=os1,
         vel=vel,
         t_cam=t_cam,
@@ -117,9 +130,11 @@ def simulate_sequence(
     eul = np.array([euler_from_rotation(p[:3, :3]) for p in odom])
     meta = {
         "generator": "hybridtrav.sim",
-        "config": {
-            k: v for k, v in asdict(config).items() if k != "workers"
-        },  # output is worker-free
+        "config": {  # output is worker-free; the default look is left out (files as before it)
+            k: v
+            for k, v in asdict(config).items()
+            if k != "workers" and not (k == "appearance" and v == "default")
+        },
         "frames": config.frames,
         "lidar": {
             "name": os1.name,
@@ -135,11 +150,15 @@ def simulate_sequence(
             "fy": camera.fy,
             "cx": camera.cx,
             "cy": camera.cy,
-            "distortion": "none",
+            "distortion": (
+                "none"
+                if style.camera.k1 == style.camera.k2 == 0.0
+                else {"model": "radial k1 k2", "k1": style.camera.k1, "k2": style.camera.k2}
+            ),
         },
         "T_body_lidar": mount.t_body_lidar().tolist(),
-        "T_body_camera": mount.t_body_camera().tolist(),
-        "T_lidar_camera": mount.t_lidar_camera().tolist(),
+        "T_body_camera": t_body_camera.tolist(),
+        "T_lidar_camera": t_lidar_camera.tolist(),
         "features": world.features,
     }
     W.write_static(
@@ -150,7 +169,7 @@ def simulate_sequence(
             "poses_body.txt": W.kitti_lines(body),
             "times.txt": "".join(f"{s:.6f}\n" for s in times).encode(),
             "camera_info.txt": f"{camera.fx:.6f} {camera.fy:.6f} {camera.cx:.6f} {camera.cy:.6f}\n".encode(),
-            "transforms.yaml": W.transforms_yaml(mount.t_lidar_camera()),
+            "transforms.yaml": W.transforms_yaml(t_lidar_camera),
             "odometry.txt": W.odometry_text(times, odom, cov, eul),
             "ground_truth.npz": W.npz_bytes(
                 height=world.terrain.heights,
