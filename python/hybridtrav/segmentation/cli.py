@@ -42,6 +42,9 @@ def train_command(
     max_batches: Optional[int] = typer.Option(None, help="Cap batches per epoch (quick runs)."),
     seed: int = typer.Option(0, help="Random seed."),
     progress: bool = typer.Option(True, help="Show progress bars."),
+    photometric: bool = typer.Option(
+        False, help="Add photometric jitter (brightness, contrast, colour, gamma, noise, blur)."
+    ),
 ) -> None:
     """Train ERFNet (two stages) or Gated-SCNN with the paper's recipe; torchrun runs it on several GPUs."""
     from hybridtrav.segmentation.train import train
@@ -69,6 +72,7 @@ def train_command(
             max_batches=max_batches,
             seed=seed,
             progress=progress,
+            photometric=photometric,
         )
         results = train(cfg)
     except (ValueError, FileNotFoundError, KeyError) as error:

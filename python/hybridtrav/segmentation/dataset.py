@@ -19,7 +19,12 @@ from PIL import Image
 from torch.utils.data import Dataset
 
 from hybridtrav.ontology import raw_to_train
-from hybridtrav.segmentation.transforms import augment_pair, image_to_tensor, resize_pair
+from hybridtrav.segmentation.transforms import (
+    augment_pair,
+    image_to_tensor,
+    photometric_jitter,
+    resize_pair,
+)
 
 __all__ = [
     "ImageLabelPair",
@@ -127,8 +132,9 @@ class RellisImageDataset(Dataset):
     """Training/evaluation samples: (3, H, W) float image in [0, 1] and (H, W) int64 train ids.
 
     ``size`` is the network input (width, height), 640x400 in the paper; ``augment`` enables the
-    ERFNet flip/translation augmentation (training only). ``seed`` makes augmentation repeatable per
-    sample and epoch (call :meth:`set_epoch`).
+    ERFNet flip/translation augmentation (training only), ``photometric`` also the photometric
+    jitter (with ``augment``). ``seed`` makes augmentation repeatable per sample and epoch (call
+    :meth:`set_epoch`).
     """
 
     def __init__(
@@ -137,6 +143,7 @@ class RellisImageDataset(Dataset):
         size: tuple[int, int] = (640, 400),
         augment: bool = False,
         seed: int = 0,
+        photometric: bool = False,
     ) -> None:
         if not pairs:
             raise ValueError("RellisImageDataset needs at least one image/label pair")
@@ -145,6 +152,7 @@ class RellisImageDataset(Dataset):
         if self.size[0] % 8 or self.size[1] % 8:
             raise ValueError(f"size (width, height) must be divisible by 8, got {self.size}")
         self.augment = augment
+        self.photometric = photometric
         self.seed = seed
         self.epoch = 0
 
@@ -169,6 +177,8 @@ class RellisImageDataset(Dataset):
         if self.augment:
             rng = np.random.default_rng((self.seed, self.epoch, index))
             image_np, label_np = augment_pair(image_np, label_np, rng)
+            if self.photometric:  # drawn after the flip/shift, which stay as without it
+                image_np = photometric_jitter(image_np, rng)
         return image_to_tensor(image_np), torch.from_numpy(np.ascontiguousarray(label_np)).long()
 
 

@@ -76,7 +76,11 @@ def _loaders(
 ) -> tuple[DataLoader, DataLoader, RellisImageDataset]:
     size = (cfg.width, cfg.height)
     train_set = RellisImageDataset(
-        load_split(cfg.data_root, cfg.train_split), size, augment=True, seed=cfg.seed
+        load_split(cfg.data_root, cfg.train_split),
+        size,
+        augment=True,
+        seed=cfg.seed,
+        photometric=cfg.photometric,
     )
     val_set = RellisImageDataset(load_split(cfg.data_root, cfg.val_split), size, augment=False)
     # DistributedSampler also in one process: a seeded shuffle that set_epoch makes repeatable.

@@ -45,6 +45,7 @@ class TrainConfig:
     max_batches: int | None = None
     seed: int = 0
     progress: bool = True
+    photometric: bool = False  # photometric jitter on top of the ERFNet augmentation
 
     def __post_init__(self) -> None:
         self.data_root = Path(self.data_root)

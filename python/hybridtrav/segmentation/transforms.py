@@ -5,6 +5,10 @@ Images are resized with PIL's bilinear filter (which low-pass filters when shrin
 nearest neighbour so that no invented class ids appear at boundaries. The augmentation is the one of
 the ERFNet recipe: a horizontal flip with probability 0.5 and a random translation of -2..2 pixels
 in x and y, the uncovered border of the image filled with 0 and of the label with the ignore id.
+``photometric_jitter`` (opt-in: ``hybridtrav train --photometric``) adds what the ERFNet recipe
+lacks for a model trained on synthetic frames and used on real ones: random brightness, contrast,
+saturation, per-channel gain (colour cast), gamma, sensor noise and occasional blur. It changes
+pixel values only, never where a class is, so the label needs no change.
 """
 
 from __future__ import annotations
@@ -15,7 +19,13 @@ from PIL import Image
 
 from hybridtrav.ontology import IGNORE_TRAIN_ID
 
-__all__ = ["resize_pair", "augment_pair", "image_to_tensor", "downscale_label"]
+__all__ = [
+    "resize_pair",
+    "augment_pair",
+    "photometric_jitter",
+    "image_to_tensor",
+    "downscale_label",
+]
 
 
 def resize_pair(
@@ -56,6 +66,25 @@ def augment_pair(
     image = _shift(np.ascontiguousarray(image), dx, dy, 0)
     label = _shift(np.ascontiguousarray(label), dx, dy, IGNORE_TRAIN_ID)
     return image, label
+
+
+def photometric_jitter(image: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Random photometric changes of an (H, W, 3) uint8 RGB image (a new uint8 array)."""
+    import cv2
+
+    x = image.astype(np.float32) / 255.0
+    grey = x @ np.array([0.299, 0.587, 0.114], np.float32)
+    saturation = np.float32(rng.uniform(0.6, 1.4))
+    x = grey[..., None] + saturation * (x - grey[..., None])
+    contrast, brightness = np.float32(rng.uniform(0.7, 1.3)), np.float32(rng.uniform(-0.12, 0.12))
+    x = (x - np.float32(grey.mean())) * contrast + np.float32(grey.mean()) + brightness
+    x *= np.exp(rng.normal(0.0, 0.06, 3)).astype(np.float32)  # colour cast
+    x = np.clip(x, 0.0, 1.0) ** np.float32(rng.uniform(0.75, 1.33))
+    if rng.random() < 0.25:
+        sigma = float(rng.uniform(0.5, 1.5))
+        x = cv2.GaussianBlur(x, (0, 0), sigma)
+    x += rng.standard_normal(x.shape, dtype=np.float32) * np.float32(rng.uniform(0.0, 0.03))
+    return (np.clip(x, 0.0, 1.0) * 255.0 + 0.5).astype(np.uint8)
 
 
 def image_to_tensor(image: np.ndarray) -> torch.Tensor:
