@@ -15,7 +15,12 @@ from pathlib import Path
 
 import torch
 
-__all__ = ["cpu_supports_bf16", "choose_threads", "optimize_for_cpu"]
+__all__ = ["cpu_supports_bf16", "choose_threads", "optimize_for_cpu", "cpu_description"]
+
+# The instruction-set flags that decide which inference variant wins (see autotune.py).
+_SPEED_FLAGS = (
+    "avx2", "fma", "avx512f", "avx512_vnni", "avx_vnni", "avx512_bf16", "amx_bf16", "amx_int8"
+)
 
 
 def cpu_supports_bf16() -> bool:
@@ -62,3 +67,20 @@ def optimize_for_cpu(
     frozen = torch.jit.freeze(module)
     frozen = torch.jit.optimize_for_inference(frozen)
     return frozen, "bf16" if use_bf16 else "fp32"
+
+
+def cpu_description() -> str:
+    """``<model name>, <n> cores, flags: ...`` with the speed-relevant flags present (from cpuinfo)."""
+    model, flags = "unknown CPU", set()
+    cpuinfo = Path("/proc/cpuinfo")
+    if cpuinfo.is_file():
+        for line in cpuinfo.read_text(errors="ignore").splitlines():
+            key, _, value = line.partition(":")
+            if key.strip() == "model name" and model == "unknown CPU":
+                model = value.strip()
+            elif key.strip() == "flags" and not flags:
+                flags = set(value.split())
+    present = [f for f in _SPEED_FLAGS if f in flags]
+    absent = [f for f in _SPEED_FLAGS if f not in flags]
+    text = f"{model}, {os.cpu_count()} cores, flags: {' '.join(present) or 'none'}"
+    return text + (f" (no {' '.join(absent)})" if absent else "")

@@ -75,6 +75,10 @@ def quantize_int8(
     if not int8_supported():
         raise RuntimeError("this torch build has no x86 quantised kernels")
     torch.backends.quantized.engine = "x86"
+    # ERFNet's downsampler concatenates a convolution and a max-pool whose int8 scales differ;
+    # the quantised cat requantises them and torch warns on every call. The agreement check
+    # measures the effect (99.6 % of pixels unchanged on held-out synthetic frames).
+    warnings.filterwarnings("ignore", message="All inputs of this cat operator must share")
     body = _eager_erfnet(module)
     width, height = int(module.input_width), int(module.input_height)
     # MinMax observers: the histogram observer of the default mapping costs about a minute per
