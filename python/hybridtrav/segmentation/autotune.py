@@ -91,6 +91,7 @@ def thread_counts(limit: int | None = None) -> list[int]:
         n *= 2
     return sorted(counts)
 
+
 def autotune(
     candidates: Sequence[Candidate],
     image_size: tuple[int, int],
