@@ -45,6 +45,9 @@ def train_command(
     photometric: bool = typer.Option(
         False, help="Add photometric jitter (brightness, contrast, colour, gamma, noise, blur)."
     ),
+    init_model: Optional[Path] = typer.Option(
+        None, help="Exported model to fine-tune, e.g. the shipped one (ERFNet: --stage decoder)."
+    ),
 ) -> None:
     """Train ERFNet (two stages) or Gated-SCNN with the paper's recipe; torchrun runs it on several GPUs."""
     from hybridtrav.segmentation.train import train
@@ -73,6 +76,7 @@ def train_command(
             seed=seed,
             progress=progress,
             photometric=photometric,
+            init_model=init_model,
         )
         results = train(cfg)
     except (ValueError, FileNotFoundError, KeyError) as error:

@@ -30,7 +30,7 @@ from hybridtrav.segmentation.checkpoint import _default_permissions, load_checkp
 from hybridtrav.segmentation.metrics import TRAIN_CLASS_NAMES
 from hybridtrav.segmentation.train_config import build_model
 
-__all__ = ["FORMAT", "SegmentationWrapper", "export_module", "export_model"]
+__all__ = ["FORMAT", "SegmentationWrapper", "export_module", "export_model", "load_exported_weights"]
 
 FORMAT = "hybridtrav-segmenter-1"
 
@@ -166,3 +166,27 @@ def export_model(
     width = int(width or state.get("width", 640))
     height = int(height or state.get("height", 400))
     return export_module(net, output, model_name, width, height)
+
+
+def load_exported_weights(net: nn.Module, path: Path, model_name: str) -> int:
+    """Copy the network weights of an exported model file into ``net``; return how many tensors.
+
+    For fine-tuning a shipped model (``hybridtrav train --init-model``). The file is checked as
+    ``TorchScriptSegmenter`` checks it (zip, TorchScript code, hybridtrav metadata) before loading;
+    the model kind and every tensor's shape must match ``net``.
+    """
+    from hybridtrav.segmentation.segmenter import _read_metadata
+
+    path = Path(path)
+    meta = _read_metadata(path)
+    if meta.get("model_name") != model_name:
+        raise ValueError(f"{path} holds a {meta.get('model_name')!r} model, not {model_name!r}")
+    exported = torch.jit.load(str(path), map_location="cpu")
+    state = exported.net.state_dict()
+    if model_name == "gscnn":  # exported inside _FirstOutput
+        state = {k.removeprefix("net."): v for k, v in state.items()}
+    try:
+        net.load_state_dict({k: v.float() for k, v in state.items()})
+    except RuntimeError as error:
+        raise ValueError(f"{path}: weights do not fit the network: {str(error).splitlines()[0]}")
+    return len(state)

@@ -46,6 +46,7 @@ class TrainConfig:
     seed: int = 0
     progress: bool = True
     photometric: bool = False  # photometric jitter on top of the ERFNet augmentation
+    init_model: Path | None = None  # an exported model to fine-tune (all weights; decoder stage)
 
     def __post_init__(self) -> None:
         self.data_root = Path(self.data_root)
@@ -65,6 +66,12 @@ class TrainConfig:
         for name in ("epochs", "batch_size"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}")
+        if self.init_model is not None:
+            self.init_model = Path(self.init_model)
+            if not self.init_model.is_file():
+                raise FileNotFoundError(f"init_model not found: {self.init_model}")
+            if self.model == "erfnet" and self.stage != "decoder":
+                raise ValueError("init_model fine-tunes the full network: use it with stage 'decoder'")
         if self.encoder_weights is not None:
             self.encoder_weights = Path(self.encoder_weights)
             if not self.encoder_weights.is_file():

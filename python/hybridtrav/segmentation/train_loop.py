@@ -27,6 +27,7 @@ from hybridtrav.segmentation.checkpoint import (
     save_checkpoint,
 )
 from hybridtrav.segmentation.distributed import DistContext, all_reduce_sum
+from hybridtrav.segmentation.export import load_exported_weights
 from hybridtrav.segmentation.gscnn_loss import DualTaskLoss
 from hybridtrav.segmentation.metrics import confusion_matrix, iou_from_confusion
 from hybridtrav.segmentation.train_config import TrainConfig, build_model
@@ -84,6 +85,9 @@ def _prepare_model(
     if spec.init_encoder is not None:
         count = load_encoder_weights(model, spec.init_encoder)
         log.info("stage %s: %d encoder tensors loaded from %s", spec.name, count, spec.init_encoder)
+    if cfg.init_model is not None and not spec.encoder_only:
+        count = load_exported_weights(model, cfg.init_model, cfg.model)
+        log.info("stage %s: %d tensors loaded from %s", spec.name, count, cfg.init_model)
     if cfg.model == "erfnet":
         # Parameters a stage never uses get no gradient: freeze them so DDP and Adam skip them.
         unused = model.decoder if spec.encoder_only else model.encoder.output_conv
