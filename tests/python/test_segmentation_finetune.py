@@ -36,7 +36,9 @@ def test_bad_init_models_are_refused(exported, tmp_path):
     with pytest.raises(ValueError, match="use it with stage 'decoder'"):
         TrainConfig(data_root=tmp_path, out_dir=tmp_path, init_model=path)
     with pytest.raises(FileNotFoundError, match="init_model not found"):
-        TrainConfig(data_root=tmp_path, out_dir=tmp_path, stage="decoder", init_model=tmp_path / "x")
+        TrainConfig(
+            data_root=tmp_path, out_dir=tmp_path, stage="decoder", init_model=tmp_path / "x"
+        )
     with pytest.raises(ValueError, match="not 'gscnn'"):
         load_exported_weights(ERFNet(19), path, "gscnn")
     with pytest.raises(ValueError, match="do not fit the network"):

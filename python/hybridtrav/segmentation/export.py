@@ -30,7 +30,13 @@ from hybridtrav.segmentation.checkpoint import _default_permissions, load_checkp
 from hybridtrav.segmentation.metrics import TRAIN_CLASS_NAMES
 from hybridtrav.segmentation.train_config import build_model
 
-__all__ = ["FORMAT", "SegmentationWrapper", "export_module", "export_model", "load_exported_weights"]
+__all__ = [
+    "FORMAT",
+    "SegmentationWrapper",
+    "export_module",
+    "export_model",
+    "load_exported_weights",
+]
 
 FORMAT = "hybridtrav-segmenter-1"
 

@@ -71,7 +71,9 @@ class TrainConfig:
             if not self.init_model.is_file():
                 raise FileNotFoundError(f"init_model not found: {self.init_model}")
             if self.model == "erfnet" and self.stage != "decoder":
-                raise ValueError("init_model fine-tunes the full network: use it with stage 'decoder'")
+                raise ValueError(
+                    "init_model fine-tunes the full network: use it with stage 'decoder'"
+                )
         if self.encoder_weights is not None:
             self.encoder_weights = Path(self.encoder_weights)
             if not self.encoder_weights.is_file():
