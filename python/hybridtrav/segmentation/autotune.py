@@ -220,7 +220,8 @@ def _build_all(
             report.notes.update({f"{candidate.name} {k}": v for k, v in candidate.notes.items()})
             if i == 0:
                 raise
-            reason = f"{type(error).__name__}: {str(error).splitlines()[0] if str(error) else ''}"
+            first = next((line for line in str(error).splitlines() if line.strip()), "")
+            reason = f"{type(error).__name__}: {first.strip()}"
             report.skipped[candidate.name] = reason
             log.warning(
                 "segmenter variant %r left out (%s); using the others", candidate.name, reason
