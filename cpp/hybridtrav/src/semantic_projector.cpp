@@ -189,10 +189,7 @@ void SemanticProjector::collect_and_render(const GridMap& map, const Eigen::Isom
     }
 }
 
-ProjectionStats SemanticProjector::update(GridMap& map, const std::uint8_t* class_mask, int mask_width,
-                                          int mask_height, const Eigen::Isometry3d& T_camera_map) {
-    prepare_layers(map, T_camera_map);
-    check_mask(class_mask, mask_width, mask_height);
+std::vector<float*> SemanticProjector::add_layers(GridMap& map) const {
     for (const auto& name : output_layers()) {
         if (!map.has_layer(name)) map.add_layer(name);
     }
@@ -201,6 +198,14 @@ ProjectionStats SemanticProjector::update(GridMap& map, const std::uint8_t* clas
         if (!map.has_layer(name)) map.add_layer(name);
         counts.push_back(map.raw_data(name));
     }
+    return counts;
+}
+
+ProjectionStats SemanticProjector::update(GridMap& map, const std::uint8_t* class_mask, int mask_width,
+                                          int mask_height, const Eigen::Isometry3d& T_camera_map) {
+    prepare_layers(map, T_camera_map);
+    check_mask(class_mask, mask_width, mask_height);
+    std::vector<float*> counts = add_layers(map);
 
     ProjectionStats stats;
     collect_and_render(map, T_camera_map, stats);

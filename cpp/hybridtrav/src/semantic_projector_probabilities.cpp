@@ -70,14 +70,7 @@ ProjectionStats SemanticProjector::update_probabilities(GridMap& map, const floa
     prepare_layers(map, T_camera_map);
     const std::size_t pixels = static_cast<std::size_t>(mask_width) * static_cast<std::size_t>(mask_height);
     check_probabilities(probabilities, pixels, channels, mask_width);
-    for (const auto& name : output_layers()) {
-        if (!map.has_layer(name)) map.add_layer(name);
-    }
-    std::vector<float*> counts;
-    for (const auto& name : count_layers()) {
-        if (!map.has_layer(name)) map.add_layer(name);
-        counts.push_back(map.raw_data(name));
-    }
+    std::vector<float*> counts = add_layers(map);
 
     ProjectionStats stats;
     collect_and_render(map, T_camera_map, stats);

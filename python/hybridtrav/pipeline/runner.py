@@ -161,6 +161,9 @@ def replay(source_path: Path, out: Path, config: PipelineConfig | Path | None = 
     if config.segmentation.kind == "torchscript":
         log.info("loading the segmentation model %s ...", config.segmentation.model or "(the shipped demo model)")
     pipeline = Pipeline(config)
+    from hybridtrav.segmentation.domain_warning import warn_if_out_of_domain
+
+    warn_if_out_of_domain(pipeline.segmenter, source_path)  # the shipped synthetic model on real data
     folder.claim(source_path)
     outputs = RunOutputs(out, config.outputs, global_map=pipeline.global_map)
     if on_start is not None:

@@ -42,6 +42,12 @@ def train_command(
     max_batches: Optional[int] = typer.Option(None, help="Cap batches per epoch (quick runs)."),
     seed: int = typer.Option(0, help="Random seed."),
     progress: bool = typer.Option(True, help="Show progress bars."),
+    photometric: bool = typer.Option(
+        False, help="Add photometric jitter (brightness, contrast, colour, gamma, noise, blur)."
+    ),
+    init_model: Optional[Path] = typer.Option(
+        None, help="Exported model to fine-tune, e.g. the shipped one (ERFNet: --stage decoder)."
+    ),
 ) -> None:
     """Train ERFNet (two stages) or Gated-SCNN with the paper's recipe; torchrun runs it on several GPUs."""
     from hybridtrav.segmentation.train import train
@@ -69,6 +75,8 @@ def train_command(
             max_batches=max_batches,
             seed=seed,
             progress=progress,
+            photometric=photometric,
+            init_model=init_model,
         )
         results = train(cfg)
     except (ValueError, FileNotFoundError, KeyError) as error:

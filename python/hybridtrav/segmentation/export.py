@@ -30,7 +30,13 @@ from hybridtrav.segmentation.metrics import TRAIN_CLASS_NAMES
 from hybridtrav.segmentation.train_config import build_model
 from hybridtrav.semantics.ontology import NUM_TRAIN_CLASSES, train_to_raw
 
-__all__ = ["FORMAT", "SegmentationWrapper", "export_module", "export_model"]
+__all__ = [
+    "FORMAT",
+    "SegmentationWrapper",
+    "export_module",
+    "export_model",
+    "load_exported_weights",
+]
 
 FORMAT = "hybridtrav-segmenter-1"
 
@@ -50,7 +56,12 @@ class SegmentationWrapper(nn.Module):
     """uint8 RGB image -> uint8 raw-id mask; see the module docstring for every step."""
 
     def __init__(
-        self, net: nn.Module, model_name: str, input_width: int, input_height: int
+        self,
+        net: nn.Module,
+        model_name: str,
+        input_width: int,
+        input_height: int,
+        channels_last: bool = True,
     ) -> None:
         super().__init__()
         if input_width % 8 or input_height % 8:
@@ -62,6 +73,8 @@ class SegmentationWrapper(nn.Module):
         self.model_name = model_name
         self.input_width = int(input_width)
         self.input_height = int(input_height)
+        # NCHW input is a variant that the autotuner times (segmentation/autotune.py).
+        self.channels_last = bool(channels_last)
         self.num_classes = NUM_TRAIN_CLASSES
         self.class_names = list(TRAIN_CLASS_NAMES)
         self.register_buffer(
@@ -91,7 +104,11 @@ class SegmentationWrapper(nn.Module):
                 align_corners=False,
                 antialias=True,
             )
-        x = x.to(self.dtype_probe.dtype).contiguous(memory_format=torch.channels_last)
+        x = x.to(self.dtype_probe.dtype)
+        if self.channels_last:
+            x = x.contiguous(memory_format=torch.channels_last)
+        else:
+            x = x.contiguous()
         ids = self.net(x).argmax(dim=1, keepdim=True).float()
         if out_height != self.input_height or out_width != self.input_width:
             ids = F.interpolate(ids, size=[out_height, out_width], mode="nearest-exact")
@@ -155,3 +172,27 @@ def export_model(
     width = int(width or state.get("width", 640))
     height = int(height or state.get("height", 400))
     return export_module(net, output, model_name, width, height)
+
+
+def load_exported_weights(net: nn.Module, path: Path, model_name: str) -> int:
+    """Copy the network weights of an exported model file into ``net``; return how many tensors.
+
+    For fine-tuning a shipped model (``hybridtrav train --init-model``). The file is checked as
+    ``TorchScriptSegmenter`` checks it (zip, TorchScript code, hybridtrav metadata) before loading;
+    the model kind and every tensor's shape must match ``net``.
+    """
+    from hybridtrav.segmentation.segmenter import _read_metadata
+
+    path = Path(path)
+    meta = _read_metadata(path)
+    if meta.get("model_name") != model_name:
+        raise ValueError(f"{path} holds a {meta.get('model_name')!r} model, not {model_name!r}")
+    exported = torch.jit.load(str(path), map_location="cpu")
+    state = exported.net.state_dict()
+    if model_name == "gscnn":  # exported inside _FirstOutput
+        state = {k.removeprefix("net."): v for k, v in state.items()}
+    try:
+        net.load_state_dict({k: v.float() for k, v in state.items()})
+    except RuntimeError as error:
+        raise ValueError(f"{path}: weights do not fit the network: {str(error).splitlines()[0]}")
+    return len(state)

@@ -93,6 +93,8 @@ private:
     };
 
     void prepare_layers(GridMap& map, const Eigen::Isometry3d& T_camera_map) const;
+    // Adds the output and class-count layers that are missing; the count layers' data, in count order.
+    std::vector<float*> add_layers(GridMap& map) const;
     void check_mask(const std::uint8_t* class_mask, int mask_width, int mask_height) const;
     void collect_and_render(const GridMap& map, const Eigen::Isometry3d& T_camera_map, ProjectionStats& stats);
 
