@@ -178,7 +178,7 @@ def test_dump_config_prints_every_setting_and_refuses_misspelt_keys(tmp_path):
     assert result.exit_code == 0, result.output
     dumped = yaml.safe_load(result.output)
     assert set(dumped) == {"robot", "mapper", "geometry", "projection", "semantic_costs", "segmentation", "fusion",
-                           "planner", "outputs", "live"}
+                           "planner", "outputs", "live", "global_map"}
     assert dumped["mapper"]["sensor"]["type"] == "laser" and dumped["mapper"]["preprocessing"]["max_height"] == 0.45
     assert dumped["geometry"]["critical_roughness"] == 0.10 and dumped["projection"]["evidence_decay"] == 0.9
     misspelt = tmp_path / "my.yaml"

@@ -59,8 +59,13 @@ def test_no_unsafe_loader(call):
 
 def test_torchscript_files_are_checked_before_loading():
     jit_loads = calls("torch.jit.load")
-    assert {path.name for path, _ in jit_loads} <= {"segmenter.py", "export.py"}
+    assert {path.name for path, _ in jit_loads} <= {"segmenter.py", "export.py", "probabilities.py"}
     import inspect
+
+    from hybridtrav.segmentation import probabilities
+
+    # the probability head reloads only the file a TorchScriptSegmenter has already checked
+    assert "torch.jit.load(str(segmenter.path)" in inspect.getsource(probabilities._build_module)
 
     from hybridtrav.segmentation.segmenter import TorchScriptSegmenter, _read_metadata
 
