@@ -97,6 +97,8 @@ def write_results_md(path: Path) -> None:
     ]
     for result_file in sorted((HERE / "results").glob("*.json")):
         record = json.loads(result_file.read_text())
+        if not {"name", "date", "machine", "rows"} <= set(record):
+            continue  # a benchmark's own data file (e.g. risk_calibration.json), not a table of rows
         lines += [f"## {record['name']}", "", f"{record['date']} on {record['machine']}", ""]
         lines += ["| figure | value | unit | target | note |", "|---|---:|---|---|---|"]
         for row in record["rows"]:
