@@ -21,7 +21,7 @@ print(f"venv imports hybridtrav from {source}")
 script = Path(sysconfig.get_paths()["scripts"]) / "hybridtrav"
 script.write_text(
     f"#!{sys.executable}\n"
-    "from hybridtrav.cli import app\n"
+    "from hybridtrav.cli.app import app\n"
     "app(prog_name='hybridtrav')\n"
 )
 os.chmod(script, 0o755)

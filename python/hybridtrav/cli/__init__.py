@@ -1,5 +1,7 @@
-"""The ``hybridtrav`` command line: parses arguments, calls the library, prints (see cli/app.py)."""
+"""The ``hybridtrav`` command line: parses arguments, calls the library, prints.
 
-from hybridtrav import lazy_exports
-
-__getattr__, __dir__, __all__ = lazy_exports(__name__, {"hybridtrav.cli.app": "app"})
+The typer application is ``hybridtrav.cli.app.app`` (the console script's entry point). It is not
+re-exported here: a package attribute ``app`` would be replaced by the submodule ``cli.app`` as soon
+as that is imported, so ``from hybridtrav.cli import app`` would give the module or the application
+depending on import order.
+"""

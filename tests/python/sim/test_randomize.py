@@ -10,7 +10,7 @@ import pytest
 import yaml
 from typer.testing import CliRunner
 
-from hybridtrav.cli import app
+from hybridtrav.cli.app import app
 from hybridtrav.sim import SimConfig, mount, simulate_sequence
 from hybridtrav.sim import writer as W
 from hybridtrav.sim.appearance import Appearance
