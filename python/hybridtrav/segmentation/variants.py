@@ -129,18 +129,29 @@ def pick_variant(
     rounds: int = 5,
     memo_key: tuple | None = None,
 ) -> tuple[Runner, TuneReport]:
-    """``memo_key`` (the model file and its settings; None: always tune) reuses a choice made
-    earlier in this process for the same key; see ``_pick_variant`` for the choice itself."""
-    chosen = _CHOSEN.get(memo_key) if memo_key is not None and int8_frames is None else None
-    if chosen is not None:
-        name, threads = chosen
-        candidates = [c for c in _candidates(load, loaded, device, precision, None) if c.name == name]
-        if candidates:
-            runner, report = autotune(candidates, image_size, [threads], rounds=1, device=device)
+    """The fastest variant of an exported segmenter on ``device`` (what TorchScriptSegmenter runs).
+
+    ``loaded`` is the module as loaded (the ``plain`` baseline); ``load`` gives fresh copies for
+    the variants that change a module in place. On CUDA, ``precision`` ``fp32`` keeps the fp32
+    module; anything else also times half precision. An explicit CPU ``bf16`` or ``int8`` runs
+    that variant (an error if it cannot be built), with only the thread count tuned.
+    ``memo_key`` (the model file and its settings; None: always tune) reuses a choice made earlier
+    in this process for the same key: that variant is built and checked once, not timed again.
+    """
+    memo = memo_key is not None and int8_frames is None
+    candidates = _candidates(load, loaded, device, precision, int8_frames)
+    if memo and memo_key in _CHOSEN:
+        name, threads = _CHOSEN[memo_key]
+        again = [c for c in candidates if c.name == name]
+        if again:
+            runner, report = autotune(again, image_size, [threads], rounds=1, device=device)
             report.notes["memo"] = "the choice made earlier in this process for this model file"
             return runner, report
-    runner, report = _pick_variant(load, loaded, device, precision, num_threads, int8_frames, image_size, rounds)
-    if memo_key is not None and int8_frames is None:
+    if device.type == "cuda":
+        runner, report = autotune(candidates, image_size, rounds=rounds, device=device)
+    else:
+        runner, report = autotune(candidates, image_size, thread_counts(num_threads), rounds=rounds)
+    if memo:
         _CHOSEN[memo_key] = (report.chosen, report.threads)
     return runner, report
 
@@ -159,26 +170,3 @@ def _candidates(load, loaded, device: torch.device, precision: str, int8_frames)
     # else an explicit bf16/int8 request: that variant alone (only its thread count is tuned), and
     # a failure to build it is the caller's error, not a silent fallback.
     return candidates
-
-
-def _pick_variant(
-    load: Callable[[], torch.jit.ScriptModule],
-    loaded: torch.jit.ScriptModule,
-    device: torch.device,
-    precision: str = "auto",
-    num_threads: int | None = None,
-    int8_frames: Sequence[np.ndarray] | None = None,
-    image_size: tuple[int, int] = (640, 400),
-    rounds: int = 5,
-) -> tuple[Runner, TuneReport]:
-    """The fastest variant of an exported segmenter on ``device`` (what TorchScriptSegmenter runs).
-
-    ``loaded`` is the module as loaded (the ``plain`` baseline); ``load`` gives fresh copies for
-    the variants that change a module in place. On CUDA, ``precision`` ``fp32`` keeps the fp32
-    module; anything else also times half precision. An explicit CPU ``bf16`` or ``int8`` runs
-    that variant (an error if it cannot be built), with only the thread count tuned.
-    """
-    candidates = _candidates(load, loaded, device, precision, int8_frames)
-    if device.type == "cuda":
-        return autotune(candidates, image_size, rounds=rounds, device=device)
-    return autotune(candidates, image_size, thread_counts(num_threads), rounds=rounds)

@@ -166,6 +166,21 @@ def test_segmenter_chooses_among_the_candidates_and_survives_a_broken_freeze(
     assert np.array_equal(survivor.segment(image), plain)  # both survivors give the plain masks
 
 
+def test_a_second_load_of_the_same_file_reuses_the_choice(small_model, tmp_path):
+    import shutil
+
+    copy = tmp_path / "copy.pt"
+    shutil.copy(small_model, copy)
+    first = TorchScriptSegmenter(copy, warmup=0)
+    assert "memo" not in first.tuning.notes and len(first.tuning.medians) > 1
+    again = TorchScriptSegmenter(copy, warmup=0)
+    assert again.tuning.notes["memo"].startswith("the choice made earlier")
+    assert (again.tuning.chosen, again.tuning.threads) == (first.tuning.chosen, first.tuning.threads)
+    assert list(again.tuning.medians) == [first.tuning.key()]  # one variant built and run, not timed
+    fp32 = TorchScriptSegmenter(copy, precision="fp32", warmup=0)  # other settings: tuned again
+    assert "memo" not in fp32.tuning.notes
+
+
 def test_nchw_variant_gives_the_plain_masks(small_model):
     from hybridtrav.segmentation.variants import _nchw
 
