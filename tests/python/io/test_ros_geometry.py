@@ -9,15 +9,8 @@ pytest.importorskip("rosbags")
 
 from hybridtrav.io import ros_messages as rm  # noqa: E402
 from hybridtrav.io.ros_types import factory_for  # noqa: E402
+from ros_roundtrip import roundtrip  # noqa: E402
 from hybridtrav.io.transform_buffer import TransformBuffer, TransformError  # noqa: E402
-
-
-def roundtrip(factory, message):
-    """Serialize and deserialize through rosbags, as a bag or the wire would."""
-    store, msgtype = factory.typestore, message.__msgtype__
-    if factory.ros1:
-        return store.deserialize_ros1(store.serialize_ros1(message, msgtype), msgtype)
-    return store.deserialize_cdr(store.serialize_cdr(message, msgtype), msgtype)
 
 
 def yaw_transform(yaw: float, translation=(0.0, 0.0, 0.0)) -> np.ndarray:

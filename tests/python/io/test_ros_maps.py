@@ -14,14 +14,7 @@ pytest.importorskip("rosbags")
 from hybridtrav import GridMap  # noqa: E402
 from hybridtrav.io import ros_messages as rm  # noqa: E402
 from hybridtrav.io.ros_types import factory_for  # noqa: E402
-
-
-def roundtrip(factory, message):
-    """Serialize and deserialize through rosbags, as a bag or the wire would."""
-    store, msgtype = factory.typestore, message.__msgtype__
-    if factory.ros1:
-        return store.deserialize_ros1(store.serialize_ros1(message, msgtype), msgtype)
-    return store.deserialize_cdr(store.serialize_cdr(message, msgtype), msgtype)
+from ros_roundtrip import roundtrip  # noqa: E402
 
 
 @pytest.fixture(params=[True, False], ids=["ros1", "ros2"])

@@ -11,18 +11,7 @@ pytest.importorskip("rosbags")  # the `bags` extra: message classes for building
 
 from hybridtrav.io import ros_messages as rm  # noqa: E402
 from hybridtrav.io.ros_types import factory_for  # noqa: E402
-
-
-def roundtrip(factory, message):
-    """Serialize and deserialize through rosbags, as a bag or the wire would."""
-    store = factory.typestore
-    if factory.ros1:
-        return store.deserialize_ros1(
-            store.serialize_ros1(message, message.__msgtype__), message.__msgtype__
-        )
-    return store.deserialize_cdr(
-        store.serialize_cdr(message, message.__msgtype__), message.__msgtype__
-    )
+from ros_roundtrip import roundtrip  # noqa: E402
 
 
 @pytest.fixture(params=[True, False], ids=["ros1", "ros2"])
