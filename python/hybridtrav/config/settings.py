@@ -88,6 +88,8 @@ class OutputSettings(_Section):
     animation: bool = Field(True, description="drive.mp4, the drive at the data's real rate (imageio-ffmpeg)")
     animation_every: int = Field(5, ge=1, description="draw every n-th frame for the video (held until the next)")
     video_fps: float = Field(10.0, gt=0.0, description="frame rate of drive.mp4 (pictures keep their stamps)")
+    video_style: Literal["fast", "figure"] = Field(
+        "fast", description="video pictures drawn with arrays (fast, ~10 ms) or as the matplotlib frame pictures")
     render_when_busy: Literal["drop", "wait"] = Field(
         "drop", description="render queue full: drop the frame's picture (run never waits) or wait")
     render_queue: int = Field(4, ge=1, description="frames waiting for the render worker at most")

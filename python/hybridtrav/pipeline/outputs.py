@@ -105,7 +105,8 @@ class RunOutputs:
             self._render_wanted = False
             return
         self._render = RenderWorker(video, fps=self.settings.video_fps, queue_size=self.settings.render_queue,
-                                    when_busy=self.settings.render_when_busy, kind=self.settings.render_worker)
+                                    when_busy=self.settings.render_when_busy, kind=self.settings.render_worker,
+                                    video_style=self.settings.video_style)
 
     def _hand_to_renderer(self, index: int, result: PipelineResult, image: Optional[np.ndarray]) -> None:
         from hybridtrav.io.figures import frame_title

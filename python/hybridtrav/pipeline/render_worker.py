@@ -40,9 +40,10 @@ def shrink(picture: Optional[np.ndarray], width: int = PANEL_WIDTH) -> Optional[
     return np.ascontiguousarray(picture[::step, ::step])
 
 
-def _draw_jobs(jobs, results, video_path: Optional[str], fps: float) -> None:
+def _draw_jobs(jobs, results, video_path: Optional[str], fps: float, video_style: str = "fast") -> None:
     """The worker's loop: draw each job, write its PNG and/or video frame, until the None job."""
     from hybridtrav.io.figures import CostMapView, draw_frame, write_png
+    from hybridtrav.io.video_frame import compose_video_frame
 
     video = None
     report: dict[str, Any] = {"pictures": 0, "video_pictures": 0, "video": None, "error": None}
@@ -54,12 +55,16 @@ def _draw_jobs(jobs, results, video_path: Optional[str], fps: float) -> None:
             if report["error"] is not None:
                 continue  # keep emptying the queue so the run never blocks on a failed worker
             try:
-                pixels = draw_frame(CostMapView(job["cost"], job["extent"]), job["image"], job["mask"],
-                                    job["pose"], title=job["title"], side_panels=job["side_panels"])
+                view, pixels = CostMapView(job["cost"], job["extent"]), None
+                if job["picture"] is not None or video_style == "figure":
+                    pixels = draw_frame(view, job["image"], job["mask"], job["pose"], title=job["title"],
+                                        side_panels=job["side_panels"])
                 if job["picture"] is not None:
                     write_png(Path(job["picture"]), pixels)
                     report["pictures"] += 1
                 if job["video"] and video_path is not None:
+                    if video_style == "fast":  # io/video_frame.py: the same content, ~1/50 of the time
+                        pixels = compose_video_frame(view, job["image"], job["mask"], job["pose"], job["title"])
                     if video is None:
                         from hybridtrav.io.video import VideoWriter
 
@@ -81,24 +86,25 @@ class RenderWorker:
     """A bounded queue of frames to draw and the worker that draws them (see the module docstring)."""
 
     def __init__(self, video_path: Optional[Path], fps: float = 10.0, queue_size: int = 4,
-                 when_busy: str = "drop", kind: str = "process"):
+                 when_busy: str = "drop", kind: str = "process", video_style: str = "fast"):
         if when_busy not in ("drop", "wait"):
             raise ValueError(f"when_busy must be 'drop' or 'wait', got {when_busy!r}")
         if kind not in ("process", "thread"):
             raise ValueError(f"render worker kind must be 'process' or 'thread', got {kind!r}")
         if queue_size < 1:
             raise ValueError(f"queue_size must be at least 1, got {queue_size}")
+        if video_style not in ("fast", "figure"):
+            raise ValueError(f"video_style must be 'fast' or 'figure', got {video_style!r}")
         self.when_busy, self.dropped, self.submitted = when_busy, 0, 0
         args_video = str(video_path) if video_path is not None else None
         if kind == "process":
             context = multiprocessing.get_context("spawn")
             self._jobs, self._results = context.Queue(queue_size), context.Queue()
-            self._worker = context.Process(target=_draw_jobs, args=(self._jobs, self._results, args_video, fps),
-                                           name="hybridtrav-render", daemon=True)
         else:
             self._jobs, self._results = queue.Queue(queue_size), queue.Queue()
-            self._worker = threading.Thread(target=_draw_jobs, args=(self._jobs, self._results, args_video, fps),
-                                            name="hybridtrav-render", daemon=True)
+        args = (self._jobs, self._results, args_video, fps, video_style)
+        worker = context.Process if kind == "process" else threading.Thread
+        self._worker = worker(target=_draw_jobs, args=args, name="hybridtrav-render", daemon=True)
         self._start_ignoring_ctrl_c()
         self._closed = False
 
