@@ -42,6 +42,8 @@ class SegmentationSettings(_Section):
     model: Optional[str] = Field(None, description="TorchScript file; None = the shipped demo model")
     mask_size: tuple[int, int] = Field((640, 400), description="(width, height) of the class mask")
     device: str = "cpu"
+    ahead: bool = Field(True, description="replay: segment the next frame's image in a thread while this "
+                        "frame is mapped (same maps, the cores shared; pipeline/segment_ahead.py)")
 
     @model_validator(mode="after")
     def _positive_mask(self) -> "SegmentationSettings":

@@ -124,7 +124,21 @@ class Pipeline:
 
     # --- 2. semantic segmentation ------------------------------------------------------------
     def segment_step(self, frame: Frame) -> Optional[SemanticObservation]:
-        """The class mask of the frame's image (None without an image or segmenter)."""
+        """The class mask of the frame's image (None without an image or segmenter), handed to the
+        next generation."""
+        observation = self.segment_observation(frame)
+        if observation is not None:
+            self.hand_over(observation)
+        return observation
+
+    def hand_over(self, observation: SemanticObservation) -> None:
+        """Make ``observation`` the mask the next generation projects."""
+        with self._lock:
+            self._pending = observation
+
+    def segment_observation(self, frame: Frame) -> Optional[SemanticObservation]:
+        """Segment the frame's image without touching the pipeline's state: the part that may run in
+        another thread, ahead of the frame's mapping (pipeline/segment_ahead.py)."""
         if frame.image is None or frame.camera is None:
             return None
         size = tuple(self.config.segmentation.mask_size)
@@ -142,11 +156,8 @@ class Pipeline:
         if mask is None:
             return None
         T_camera_map = frame.camera.T_camera_lidar @ np.linalg.inv(frame.T_map_lidar)
-        observation = SemanticObservation(np.ascontiguousarray(mask, dtype=np.uint8), T_camera_map, frame.camera,
-                                          frame.stamp, probabilities, channel_ids)
-        with self._lock:
-            self._pending = observation
-        return observation
+        return SemanticObservation(np.ascontiguousarray(mask, dtype=np.uint8), T_camera_map, frame.camera,
+                                   frame.stamp, probabilities, channel_ids)
 
     # --- 3. traversability-map generation ----------------------------------------------------
     def generate(self) -> PipelineResult:
@@ -213,12 +224,21 @@ class Pipeline:
         return self._projector
 
     # --- one step, in order ------------------------------------------------------------------
-    def process(self, frame: Frame) -> PipelineResult:
-        """Run mapping, segmentation and generation for one frame (deterministic replay)."""
+    def process(self, frame: Frame, segmented: Optional[tuple[Optional[SemanticObservation], float]] = None
+                ) -> PipelineResult:
+        """Run mapping, segmentation and generation for one frame (deterministic replay).
+
+        ``segmented``: (observation, seconds) of this frame's segmentation when it was already done
+        (``segment_observation`` in another thread); the map is the same either way."""
         map_time = self.map_step(frame)
-        t = time.perf_counter()
-        self.segment_step(frame)
-        segment_time = time.perf_counter() - t
+        if segmented is None:
+            t = time.perf_counter()
+            self.segment_step(frame)
+            segment_time = time.perf_counter() - t
+        else:
+            observation, segment_time = segmented
+            if observation is not None:
+                self.hand_over(observation)
         result = self.generate()
         result.timings = {"mapping": map_time, "segmentation": segment_time, **result.timings}
         return result

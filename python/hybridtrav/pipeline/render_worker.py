@@ -124,7 +124,9 @@ class RenderWorker:
     def submit(self, job: dict) -> bool:
         """Queue one frame (keys as ``frame_job`` makes them); False if it was dropped (queue full)."""
         if self.when_busy == "wait":
-            self._jobs.put(job)
+            if not self._put_while_alive(job):
+                self.dropped += 1
+                return False
         else:
             try:
                 self._jobs.put_nowait(job)
@@ -134,12 +136,22 @@ class RenderWorker:
         self.submitted += 1
         return True
 
+    def _put_while_alive(self, item) -> bool:
+        """Queue ``item``, waiting for a free slot only while the worker lives (False: it died)."""
+        while True:
+            try:
+                self._jobs.put(item, timeout=1.0)
+                return True
+            except queue.Full:
+                if not self._worker.is_alive():
+                    return False
+
     def close(self, timeout: float = 600.0) -> dict:
         """Draw what is queued, finish the video; returns the worker's report (with ``dropped``)."""
         if self._closed:
             return {}
         self._closed = True
-        self._jobs.put(None)
+        self._put_while_alive(None)
         report = None
         waited = 0.0
         while report is None and waited < timeout:  # a worker that died does not keep the run waiting
@@ -152,6 +164,7 @@ class RenderWorker:
         if report is None:
             report = {"error": f"the render worker did not finish within {timeout:.0f} s", "video": None}
         self._worker.join(timeout=10.0)
+        self._forget_queued()
         report["dropped"] = self.dropped
         if report.get("error"):
             log.warning("pictures/video stopped: %s", report["error"])
@@ -170,6 +183,13 @@ class RenderWorker:
         else:
             self._worker.terminate()
         self._worker.join(timeout=10.0)
+        self._forget_queued()
+
+    def _forget_queued(self) -> None:
+        """Jobs a dead worker process never read stay in the queue's pipe; without this the
+        interpreter would wait for them at exit (multiprocessing joins the queue's feeder thread)."""
+        if not self._worker.is_alive() and hasattr(self._jobs, "cancel_join_thread"):
+            self._jobs.cancel_join_thread()
 
 
 def frame_job(result, image: Optional[np.ndarray], title: str, picture: Optional[Path], video: bool,

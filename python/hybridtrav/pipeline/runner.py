@@ -80,15 +80,8 @@ def run_frames(
     summary = RunSummary()
     totals: dict[str, float] = {}
     start = time.perf_counter()
-    iterator = iter(frames)
-    while max_frames is None or summary.frames < max_frames:
-        t = time.perf_counter()
-        try:
-            frame = next(iterator)
-        except StopIteration:
-            break
-        load_time = time.perf_counter() - t
-        result = pipeline.process(frame)
+    for frame, segmented, load_time in _frames_in_order(frames, pipeline, max_frames):
+        result = pipeline.process(frame, segmented)
         result.timings = {"load": load_time, **result.timings}
         if outputs is not None:
             t = time.perf_counter()
@@ -106,6 +99,27 @@ def run_frames(
     summary.wall_time = time.perf_counter() - start
     summary.stage_times = {k: v / max(summary.frames, 1) for k, v in totals.items()}
     return summary
+
+
+def _frames_in_order(frames: Iterable[Frame], pipeline: Pipeline, max_frames: Optional[int]):
+    """(frame, segmented or None, load seconds) in order: segmented one frame ahead in a thread
+    (pipeline/segment_ahead.py) when ``segmentation.ahead`` is on, else loaded here and segmented by
+    ``Pipeline.process``."""
+    if pipeline.config.segmentation.ahead:
+        from hybridtrav.pipeline.segment_ahead import segment_ahead
+
+        yield from segment_ahead(frames, pipeline, max_frames)
+        return
+    iterator = iter(frames)
+    count = 0
+    while max_frames is None or count < max_frames:
+        t = time.perf_counter()
+        try:
+            frame = next(iterator)
+        except StopIteration:
+            return
+        count += 1
+        yield frame, None, time.perf_counter() - t
 
 
 def frame_count(frames: Any, max_frames: Optional[int]) -> Optional[int]:

@@ -68,3 +68,30 @@ def test_shrink_keeps_panels_small():
     assert shrink(np.zeros((1200, 1920, 3), np.uint8)).shape == (400, 640, 3)
     assert shrink(np.zeros((100, 160), np.uint8)).shape == (100, 160)
     assert shrink(None) is None
+
+
+def test_a_render_process_that_died_never_keeps_the_run_waiting():
+    """A worker process killed mid-run (out of memory, a crash in a plotting library): waiting
+    submits give up, close() reports it, and the interpreter can still exit (checked by a child)."""
+    import subprocess
+    import sys
+    import textwrap
+
+    script = textwrap.dedent("""
+        import numpy as np
+        from hybridtrav.pipeline.render_worker import RenderWorker
+        if __name__ == "__main__":
+            worker = RenderWorker(None, queue_size=1, when_busy="wait", kind="process")
+            worker._worker.terminate()
+            worker._worker.join()
+            job = {"cost": np.zeros((400, 400), np.float32), "extent": (0, 40, 0, 40), "image": None,
+                   "mask": None, "pose": (1.0, 1.0, 0.0), "title": "", "stamp": 0.0, "picture": None,
+                   "video": True, "side_panels": False}
+            accepted = [worker.submit(job) for _ in range(4)]
+            report = worker.close(timeout=5)
+            print(accepted.count(False), report["error"])
+    """)
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    refused, error = done.stdout.split(" ", 1)
+    assert int(refused) >= 2 and "stopped unexpectedly" in error

@@ -94,8 +94,9 @@ def test_signal_during_frame_loading_stops_after_that_frame():
                 os.kill(os.getpid(), signal.SIGINT)  # lands inside the source's next()
             yield types.SimpleNamespace(index=index, image=None)
 
-    pipeline = types.SimpleNamespace(
-        process=lambda frame: processed.append(frame.index) or types.SimpleNamespace(timings={})
+    pipeline = types.SimpleNamespace(  # frames loaded in the run's own thread (segmentation.ahead off)
+        config=types.SimpleNamespace(segmentation=types.SimpleNamespace(ahead=False)),
+        process=lambda frame, segmented=None: processed.append(frame.index) or types.SimpleNamespace(timings={})
     )
     previous = signal.getsignal(signal.SIGINT)
     summary = run_frames(frames(), pipeline)

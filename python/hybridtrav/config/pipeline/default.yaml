@@ -13,6 +13,7 @@ segmentation:
   model: null             # null = the demo model shipped in the package
   mask_size: [640, 400]   # the network's output size; the camera is scaled to it
   device: cpu
+  ahead: true             # replay: segment frame i+1 in a thread while frame i is mapped (same maps)
 fusion:                   # t_f = alpha t_t + beta t_g (normalised), lethal where either is lethal
   alpha: 0.5
   beta: 0.5
