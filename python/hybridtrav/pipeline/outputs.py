@@ -183,23 +183,9 @@ class RunOutputs:
 
     def _whole_drive(self) -> dict[str, Path]:
         """The whole drive: the tile set, an npz of every kept layer and a nav2 map of the fused cost."""
-        from hybridtrav.io.npz import save_grid_npz
+        from hybridtrav.pipeline.whole_drive_files import write_whole_drive
 
-        settings, written = self.global_map.settings, {}
-        if settings.save_tiles:
-            written["whole drive tiles"] = self.global_map.save(self.folder / "global_map")
-        cells = self.global_map.known_cell_count()
-        if settings.save_npz and cells > settings.npz_max_cells:
-            log.warning("the whole drive spans %d cells (more than global_map.npz_max_cells = %d): writing the "
-                        "tile set only, not whole_drive.npz/.yaml", cells, settings.npz_max_cells)
-        elif settings.save_npz:
-            whole = self.global_map.extract_known()
-            if whole is not None:
-                written["whole drive layers"] = save_grid_npz(self.folder / "whole_drive.npz", whole, frame_id="map",
-                                                              stamp=self.last.stamp)
-                if FUSED_COST in whole:
-                    written["whole drive nav2 map"] = self._nav2(self.folder / "whole_drive.yaml", whole)
-        return written
+        return write_whole_drive(self.global_map, self.folder, self.last.stamp, self.settings)
 
     def abort(self) -> None:
         """Drop unfinished bags and the unfinished video (earlier outputs are left as they were)."""

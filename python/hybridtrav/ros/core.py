@@ -82,6 +82,11 @@ class NodeCore:
     def stop(self) -> None:
         if self.live is not None:
             self.live.stop()
+        if self.params.whole_drive_dir:  # after the last step (pipeline/whole_drive_files.py)
+            from hybridtrav.pipeline.whole_drive_files import write_pipeline_whole_drive
+
+            with self._lock:
+                write_pipeline_whole_drive(self.pipeline, self.params.whole_drive_dir, self._last_cloud_stamp)
 
     def stats(self) -> dict[str, float]:
         """Every counter of the node and of the live pipeline (drops by cause, maps published)."""

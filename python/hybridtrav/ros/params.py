@@ -55,6 +55,8 @@ class NodeParams(BaseModel):
     config_overrides: dict[str, Any] = Field(default_factory=dict)
     cost_layer: str = FUSED_COST
     stats_period: float = Field(1.0, gt=0.0, description="s between ~stats messages (live mode)")
+    whole_drive_dir: str = Field("", description="folder for the whole drive's map files, written at "
+                                 "shutdown (pipeline/whole_drive_files.py); empty: not written")
     queue_size: int = Field(10, ge=1, description="rospy subscriber queue length")
 
     @field_validator("T_camera_lidar", "T_body_lidar")
