@@ -33,7 +33,9 @@ def require_imageio_ffmpeg():
 class VideoWriter:
     """Append (H, W, 3) uint8 RGB pictures with their stamps; ``close()`` publishes ``path``."""
 
-    def __init__(self, path: str | os.PathLike[str], fps: float = 10.0, max_gap_s: float = 5.0, quality: int = 6):
+    # quality 5 = x264 CRF 25 (imageio-ffmpeg maps 0..10 to CRF 51..0): a long recording's video at about
+    # 45 KB per distinct picture instead of 75 KB at 6 (CRF 20), the cost map's cells still sharp
+    def __init__(self, path: str | os.PathLike[str], fps: float = 10.0, max_gap_s: float = 5.0, quality: int = 5):
         if fps <= 0 or max_gap_s <= 0:
             raise ValueError(f"fps and max_gap_s must be positive, got {fps}, {max_gap_s}")
         self._ffmpeg = require_imageio_ffmpeg()
