@@ -5,9 +5,10 @@ world seed 3, the default 640x400 camera and Ouster scan), held in memory, and i
 pose advancing: loop k replays the same clouds and images with every pose shifted by k times the
 base drive's displacement (plus one step), and stamps continuing at 10 Hz, so the map keeps moving
 over new ground like a real drive (the world repeats, which costs the pipeline the same). Each mode runs
-``runner.run_frames`` with the default `run` outputs (pictures off, drive.mp4 by the background render
-worker dropping what it cannot draw, compressed bags every 100th frame, the video every 5th, the whole-drive map) and the
-end-of-run files. Figures per mode: frames/s and the extrapolated time for 6,000 frames; resident memory
+``runner.run_frames`` with the default `run` settings and outputs (the next frame segmented ahead in a
+thread, pictures off, drive.mp4 drawn with array operations by the background render worker, which drops
+what it cannot draw, compressed bags every 100th frame, the video every 5th, the whole-drive map) and
+the end-of-run files. Figures per mode: frames/s and the extrapolated time for 6,000 frames; resident memory
 of the run's process (VmRSS, sampled) after 10 % of the frames, at the end, the growth in between and
 the peak; the output folder's size and its extrapolation to 6,000 frames (bags per map written, video
 and whole-drive files per frame, the end-of-run files of the last window once); the whole-drive map's
@@ -104,11 +105,13 @@ def run_mode(base: list, frames: int, segmenter: str, work: Path) -> dict:
     pipeline = Pipeline(config)
     out = work / segmenter
     samples: dict[int, float] = {}
+    tiles_mib: dict[int, float] = {}  # RAM of the whole-drive map's tiles (bounded by global_map.max_ram_mib)
     mark = max(1, frames // 10)
 
     def sample(count, _result):
         if count % 10 == 0 or count == mark:
             samples[count] = rss_mib()
+            tiles_mib[count] = pipeline.global_map.stats["ram_bytes"] / (1 << 20)
 
     start, cpu_start = time.perf_counter(), time.process_time()
     with RunOutputs(out, config.outputs, global_map=pipeline.global_map) as outputs:
@@ -118,10 +121,13 @@ def run_mode(base: list, frames: int, segmenter: str, work: Path) -> dict:
     total_time = time.perf_counter() - start
     stats = pipeline.global_map.stats
     early, late = samples.get(mark, float("nan")), samples[max(samples)]
+    tiles_growth = tiles_mib[max(tiles_mib)] - tiles_mib.get(mark, float("nan"))
     return {"frames": summary.frames, "loop_s": loop_time, "cpu_s": cpu_time, "sizes": output_sizes(out),
             "bag_maps": len(range(0, summary.frames, config.outputs.bag_every))
             + (1 if (summary.frames - 1) % config.outputs.bag_every else 0), "total_s": total_time, "rss_early": early,
-            "rss_end": late, "rss_peak": max(samples.values()), "out_mib": folder_mib(out),
+            "rss_end": late, "rss_peak": max(samples.values()), "tiles_growth": tiles_growth,
+            "segmenter": f"segmentation.ahead {config.segmentation.ahead}, "
+            f"{getattr(pipeline.segmenter, 'precision', '-')} x {getattr(pipeline.segmenter, 'num_threads', '-')} threads", "out_mib": folder_mib(out),
             "tiles": stats["tiles"], "map_ram_mib": stats["ram_bytes"] / (1 << 20), "dropped":
             outputs.render_report.get("dropped", 0), "video_pictures": outputs.render_report.get("video_pictures", 0),
             "stage_ms": {k: round(1000 * v, 1) for k, v in summary.stage_times.items()}}
@@ -143,7 +149,7 @@ def run(ctx) -> list[dict]:
             r = run_mode(base, frames, segmenter, work)
             fps = r["frames"] / r["loop_s"]
             note = (f"{r['frames']} frames measured ({BASE_FRAMES}-frame simulated drive looped, pose advancing), "
-                    f"CPU flags {cpu_flags()}, _core Release build; {os.cpu_count()} cores")
+                    f"CPU flags {cpu_flags()}, _core Release build; {os.cpu_count()} cores; {r['segmenter']}")
             rows += [
                 {"figure": f"{label}: frames/s", "value": round(fps, 2), "unit": "frames/s",
                  "target": ">= 8 (hybrid, 2 cores)" if segmenter != "none" else "", "note": note},
@@ -157,7 +163,10 @@ def run(ctx) -> list[dict]:
                  "target": "flat", "note": f"after 10 %: {r['rss_early']:.1f}, peak {r['rss_peak']:.1f} "
                  f"(includes the {BASE_FRAMES} base frames held in memory)"},
                 {"figure": f"{label}: RSS growth 10 % -> end", "value": round(r["rss_end"] - r["rss_early"], 1),
-                 "unit": "MiB", "target": "~0"},
+                 "unit": "MiB", "note": f"of which the whole-drive map's tiles in RAM {r['tiles_growth']:.1f} MiB "
+                 "(by design: they grow with the area driven, up to global_map.max_ram_mib, then spill to disk)"},
+                {"figure": f"{label}: RSS growth 10 % -> end, without the whole-drive tiles",
+                 "value": round(r["rss_end"] - r["rss_early"] - r["tiles_growth"], 1), "unit": "MiB", "target": "~0"},
                 {"figure": f"{label}: output size, extrapolated to 6,000 frames",
                  "value": round(extrapolated_mib(r), 1), "unit": "MiB", "target": "<= 300",
                  "note": f"{r['out_mib']:.1f} MiB for {r['frames']} frames ("
