@@ -1,6 +1,7 @@
 // Geometric cost t_g (seed paper eq. 4) over a GridMap; see geometric_traversability.hpp.
 #include "hybridtrav/geometric_traversability.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -8,6 +9,7 @@
 
 #include "hybridtrav/plane_fit.hpp"
 #include "hybridtrav/step_height.hpp"
+#include "hybridtrav/summed_area.hpp"
 
 namespace hybridtrav {
 namespace {
@@ -108,8 +110,29 @@ void compute_geometric_traversability(GridMap& map, const GeometricConfig& confi
 
     fit_local_planes(elevation, resolution, fit_half, config.min_valid_fraction, slope, roughness);
     compute_step_height(elevation, windows, step);
-    for (Eigen::Index i = 0; i < cost.size(); ++i) {
-        cost.data()[i] = geometric_cost(slope.data()[i], roughness.data()[i], step.data()[i], config);
+    // A step is not a slope (docs/lethal.md, rule 3): a plane fitted across a step reads a steep
+    // "slope" and a large roughness on the flat ground up to fit_half cells beside it, which is the
+    // step's business (rule 2, its own two cell rows). So where the plane-fit window holds a lethal
+    // step cell *and* the ground under the cell itself is not steep -- its 3 x 3 range (the step
+    // layer below h_crit) is under 2 res tan(critical_slope), what any incline steeper than the
+    // limit spans in 3 x 3 cells -- slope and roughness count at most their limits: costly, not
+    // lethal. A real ramp beside a ledge keeps its slope verdict. The layers keep the measured values.
+    const float step_limit = static_cast<float>(config.critical_step);
+    SummedAreaTable<int> steps;
+    steps.build(static_cast<int>(step.rows()), static_cast<int>(step.cols()),
+                [&](int r, int c) { return step(r, c) > step_limit ? 1 : 0; });
+    const float slope_limit = static_cast<float>(config.critical_slope);
+    const float roughness_limit = static_cast<float>(config.critical_roughness);
+    const float steep_range = static_cast<float>(2.0 * resolution * std::tan(config.critical_slope));
+    for (int r = 0; r < static_cast<int>(cost.rows()); ++r) {
+        for (int c = 0; c < static_cast<int>(cost.cols()); ++c) {
+            float s = slope(r, c), q = roughness(r, c);
+            if (step(r, c) < steep_range && steps.centered_sum(r, c, fit_half) > 0) {
+                s = std::min(s, slope_limit);  // NaN stays NaN
+                q = std::min(q, roughness_limit);
+            }
+            cost(r, c) = geometric_cost(s, q, step(r, c), config);
+        }
     }
 }
 

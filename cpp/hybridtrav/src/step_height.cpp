@@ -31,8 +31,6 @@ void compute_step_height(const LayerMatrix& elevation, const StepWindows& window
     for (Eigen::Index i = 0; i < elevation.size(); ++i) {
         if (!std::isfinite(elevation.data()[i])) difference.data()[i] = nan;  // unknown cells stay unknown
     }
-    LayerMatrix largest;
-    sliding_max(difference, windows.second_half, largest);
     const float tau = static_cast<float>(windows.count_height);
     SummedAreaTable<int> above;
     above.build(rows, cols, [&](int r, int c) { return difference(r, c) > tau ? 1 : 0; });
@@ -44,10 +42,12 @@ void compute_step_height(const LayerMatrix& elevation, const StepWindows& window
                 step(r, c) = nan;
                 continue;
             }
-            const float dmax = largest(r, c);
+            // The cell's own wheel window, not the largest one around it (docs/lethal.md, rule 2):
+            // the flat ground beside a step is not a step; the second window only counts support.
+            const float own = difference(r, c);
             const float count = static_cast<float>(above.centered_sum(r, c, windows.second_half));
-            const float supported = dmax * std::min(1.0f, count * inverse_critical);
-            step(r, c) = std::max(std::min(dmax, tau), supported);
+            const float supported = own * std::min(1.0f, count * inverse_critical);
+            step(r, c) = std::max(std::min(own, tau), supported);
         }
     }
 }

@@ -89,9 +89,12 @@ def test_slope_is_the_gentler_one_sided_difference():
 
 
 def test_the_map_verdict_on_the_same_ledge():
-    """The Warthog's geometric filter on the exact heights of the 0.5 m ledge: lethal on the edge
-    like the truth; its windows widen the band to 4 cells either side (docs/lethal.md, "what
-    differs"): the step's second window (h2 = 3) around the first window's edge cells (h1 = 1)."""
+    """The Warthog's geometric filter on the exact heights of the 0.5 m ledge: lethal on the two edge
+    columns only, like the truth (rules 2 and 3 of docs/lethal.md). The step is the cell's own 3 x 3
+    range (0 beside the edge), and the plane fit's "slope" beside it (37 deg at col 58: a plane over
+    cols 54-62 straddles the drop) counts at most its limit: 0.4 + 0.3 (roughness 0.11 > 0.10, also
+    capped) = 0.7, costly, not lethal. Before, the second step window and the plane fit widened the
+    band to cols 56-63."""
     from hybridtrav import GeometricTraversability
 
     heights = np.zeros((100, 100))
@@ -99,27 +102,56 @@ def test_the_map_verdict_on_the_same_ledge():
     grid = _map_of(heights)
     GeometricTraversability("warthog").compute(grid)
     cost = np.array(grid["geometric_cost"])
-    lethal_cols = np.flatnonzero(cost[50] >= 1.0).tolist()
-    assert 59 in lethal_cols and 60 in lethal_cols
-    assert lethal_cols == list(range(56, 64))
-    assert np.array(grid["step_height"])[50, 56] == pytest.approx(0.5)
+    assert np.flatnonzero(cost[50] >= 1.0).tolist() == [59, 60]
+    assert np.array(grid["step_height"])[50, 59] == pytest.approx(0.5)
+    assert np.array(grid["step_height"])[50, 58] == pytest.approx(0.0)
+    assert math.degrees(np.array(grid["slope"])[50, 58]) == pytest.approx(36.87, abs=0.01)  # measured, kept
+    assert cost[50, 58] == pytest.approx(0.7, abs=1e-6)
     assert cost[50, 50] < 0.05 and cost[50, 70] < 0.05
 
 
+def test_a_ramp_beside_the_ledge_keeps_its_slope_verdict():
+    """A 40 deg ramp starting 3 cells past the ledge: its own 3 x 3 range, 2 x 0.1 x tan 40 = 0.168 m,
+    is above 2 x 0.1 x tan 30 = 0.115 m (steeper than the limit under the cell), so the step in its
+    plane-fit window does not cap its slope: cols 65 on are lethal by slope (34-40 deg), as in the
+    truth (lethal by slope from col 66 at the latest, some cells before it; within the scoring margin)."""
+    from hybridtrav import GeometricTraversability
+
+    cols = np.arange(100)
+    heights = np.zeros((100, 100))
+    heights[:, 60:] = 0.5
+    heights += np.where(cols >= 63, (cols - 63) * 0.1 * math.tan(math.radians(40.0)), 0.0)[None, :]
+    grid = _map_of(heights)
+    GeometricTraversability("warthog").compute(grid)
+    cost = np.array(grid["geometric_cost"])
+    assert np.array(grid["step_height"])[50, 70] == pytest.approx(0.2 * math.tan(math.radians(40.0)), abs=1e-5)
+    assert (cost[50, 65:96] >= 1.0).all()
+    assert (cost[50, 61:65] < 1.0).all() and (cost[50, 59:61] >= 1.0).all()
+    world = World(Terrain(heights, np.full(heights.shape, GRASS, np.uint8), (0.0, 0.0), 0.1))
+    truth = traversability_truth(world)
+    lethal = set(np.flatnonzero(truth.lethal[50, :96]).tolist())
+    assert {59, 60} | set(range(66, 96)) <= lethal and not lethal & set(range(50, 59))
+
+
 def test_a_step_exactly_at_the_limit_is_not_lethal():
-    """A lone 0.5 m spike with n_crit = 12: cells 4 away see it only through the second window
-    (N = 3 cells over tau) and read exactly tau = h_crit = 0.2 m. At the limit is not over it:
-    t_g = w_step = 0.3 (before the fix 0.2f > 0.2 held in double and they were lethal)."""
+    """A lone 0.25 m spike with n_crit = 12: the 9 cells of its wheel window see dh = 0.25 and count
+    N = 9 of 12, so 0.25 x 9 / 12 = 0.1875 < tau and they read exactly tau = h_crit = 0.2 m. At the
+    limit is not over it: not lethal (before the fix 0.2f > 0.2 held in double and they were). Two
+    cells away the wheel window misses the spike: 0."""
     from hybridtrav import GeometricTraversability
 
     heights = np.zeros((40, 40))
-    heights[20, 20] = 0.5
+    heights[20, 20] = 0.25
     grid = _map_of(heights)
+    # slope and roughness limits out of reach: the 3 x 3 plane fit over the spike reads up to 30.5 deg
+    # and 0.096 m, and only the step verdict is under test here
     GeometricTraversability({"critical_step": 0.2, "step_critical_cells": 12, "plane_fit_radius": 0.1,
-                             "step_first_radius": 0.1, "step_second_radius": 0.4}).compute(grid)
-    assert np.array(grid["step_height"])[20, 24] == pytest.approx(0.2)
-    assert np.array(grid["geometric_cost"])[20, 24] == pytest.approx(0.3, abs=1e-3)
-    assert np.array(grid["geometric_cost"])[20, 20] == 1.0  # the spike itself: 0.5 * 9 / 12 > 0.2
+                             "step_first_radius": 0.1, "step_second_radius": 0.4, "critical_slope": 1.2,
+                             "critical_roughness": 0.5}).compute(grid)
+    step = np.array(grid["step_height"])
+    assert step[20, 20] == pytest.approx(0.2) and step[20, 21] == pytest.approx(0.2)
+    assert step[20, 22] == pytest.approx(0.0)
+    assert (np.array(grid["geometric_cost"])[19:22, 19:22] < 1.0).all()
 
 
 def test_seed_23_ledge_top_is_not_lethal_its_edge_is():
