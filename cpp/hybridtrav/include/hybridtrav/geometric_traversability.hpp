@@ -8,6 +8,10 @@
 // Every stage costs O(1) per cell whatever the radii. Unknown cells: a cell whose slope, roughness
 // or step is unknown gets an unknown cost (NaN), unless a known property already exceeds its
 // critical value, which makes the cell lethal whatever the others are.
+// A step is not a slope (docs/lethal.md, rule 3): where the plane-fit window holds a lethal step
+// cell and the cell's own 3 x 3 range is below 2 res tan(s_crit) (its ground is not steeper than
+// the limit), s and r enter t_g capped at their limits (costly, not lethal); the layers keep the
+// measured values.
 
 #include <string>
 

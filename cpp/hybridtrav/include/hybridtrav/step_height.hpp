@@ -1,19 +1,20 @@
 #pragma once
-// Step height: the largest height difference a robot meets around a cell, with
-// traversability_estimation's second-window correction for a few isolated high cells.
+// Step height: the height difference under a cell's wheel window, with
+// traversability_estimation's support count against a few isolated high cells.
 //
-// 1. First window (half-width h1): dh = max - min of the valid elevations around each cell.
-// 2. Second window (half-width h2): dmax = max of dh, and N = number of cells whose dh exceeds the
-//    count height tau. traversability_estimation reports min(dmax, N / n_crit * dmax), so a step
-//    seen by fewer than n_crit cells is scaled down. With tau = h_crit that formula also reports 0
-//    for every step below h_crit (N = 0), which would make the layer useless as a height in metres
-//    and the cost jump at h_crit. We keep the value below tau as measured and only down-weight
-//    above it: step = max(min(dmax, tau), dmax * min(1, N / n_crit)) -- identical to
-//    traversability_estimation whenever that one reports a step above tau, continuous everywhere.
+// 1. First window (half-width h1): dh = max - min of the valid elevations around each cell: what a
+//    wheel on the cell has to climb (docs/lethal.md, rule 2).
+// 2. Second window (half-width h2): N = number of cells whose dh exceeds the count height tau.
+//    traversability_estimation reports min(dmax, N / n_crit * dmax) with dmax the largest dh in the
+//    second window; we keep the count but report the cell's *own* dh: taking dmax spread every step
+//    h2 cells out onto the flat ground beside it, which the definition does not call a step (the
+//    robot's body is kept off the edge by the planner's footprint, not by a wider band). And we keep
+//    the value below tau as measured and only down-weight above it:
+//    step = max(min(dh, tau), dh * min(1, N / n_crit)), continuous everywhere.
 //
 // A cell with unknown elevation has an unknown step; otherwise the windows use whatever valid
 // cells they hold (the centre at least), clipped at the map edge. Both windows cost O(1) per cell
-// (van Herk / Gil-Werman extrema, a summed-area count).
+// (van Herk / Gil-Werman range, a summed-area count).
 
 #include "hybridtrav/grid_map.hpp"
 
