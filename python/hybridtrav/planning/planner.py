@@ -54,6 +54,8 @@ class PlannerConfig(BaseModel):
     heuristic_weight: float = Field(1.5, ge=1.0, allow_inf_nan=False)
     max_expansions: int = Field(200_000, ge=1, description="search budget: expanded states")
     goal_tolerance: float = Field(0.3, ge=0.0, allow_inf_nan=False, description="m")
+    scan_gaps: bool = Field(True, description="plan unknown cells up to two cells wide between known ones (LIDAR "
+                                              "ring gaps, planning/scan_gaps.py) as known cells of unknown_cost")
     cost_layer: str = Field("fused_cost", min_length=1, description="layer planned on (risk_cost in risk mode)")
 
     @field_validator("yaw_bins")
@@ -158,7 +160,9 @@ def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: t
     LIDAR on the robot cannot see the ground below itself (about 2.5 m around a 1 m high Ouster), and
     without this every plan from the robot's own position would be blocked by unknown ground. A
     lethal cell under the robot still blocks the start. ``explain``: for goal_enclosed, tell walls
-    from unseen ground (``explain_enclosed``, one more search).
+    from unseen ground (``explain_enclosed``, one more search). ``config.scan_gaps``: unknown cells up
+    to two cells wide between known ones (LIDAR ring gaps) are planned as known cells of
+    ``unknown_cost`` (planning/scan_gaps.py; not under the ``lethal`` unknown policy).
     """
     if len(start) != 3:
         raise ValueError(f"start must be (x, y, yaw), got {tuple(start)!r}")
@@ -170,9 +174,7 @@ def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: t
         if not all(math.isfinite(v) for v in values):
             raise ValueError(f"{name} {values} is not finite")
     planner = lattice_planner(config)
-    planned_on, planned_layer = grid, layer
-    if robot_at_start and layer in grid and grid.contains_position(start[0], start[1]):
-        planned_on, planned_layer = _with_ground_under_robot(grid, layer, start, config)
+    planned_on, planned_layer = _prepared(grid, layer, start, config, robot_at_start)
     result = planner.plan(planned_on, planned_layer, start, goal, goal_yaw=goal_yaw)
     poses = np.asarray(result.poses, dtype=np.float64)
     outcome = PlanOutcome(status=result.status, message=result.message, block_reason=result.block_reason,
@@ -200,24 +202,34 @@ def explain_enclosed(outcome: PlanOutcome, grid, layer: str, start, goal, config
     return outcome
 
 
-def _with_ground_under_robot(grid, layer: str, start, config: PlannerConfig):
-    """(grid, layer) to plan on: ``grid`` itself when the robot's circle is known, else a one-layer
-    copy whose unknown cells inside the circle hold ``unknown_cost``."""
+def _prepared(grid, layer: str, start, config: PlannerConfig, robot_at_start: bool):
+    """(grid, layer) to plan on: ``grid`` itself when nothing changes, else a one-layer copy in which
+    unknown cells under the robot's circle (``robot_at_start``) and scan gaps (``config.scan_gaps``)
+    hold ``unknown_cost``."""
     from hybridtrav import _core
+    from hybridtrav.planning.scan_gaps import fill_scan_gaps
 
-    # the circle covers the footprint at the snapped start (cell centre, nearest lattice heading)
-    radius = 0.5 * math.hypot(config.footprint_length, config.footprint_width) + grid.resolution
-    cells = grid.cells_in_circle((start[0], start[1]), radius)
-    values = np.array(grid[layer])
-    under = values[cells[:, 0], cells[:, 1]]
-    if np.isfinite(under).all():
+    if layer not in grid:
+        return grid, layer  # the planner raises the KeyError naming the layer
+    values = np.array(grid[layer], dtype=np.float32)
+    changed = 0
+    if robot_at_start and grid.contains_position(start[0], start[1]):
+        # the circle covers the footprint at the snapped start (cell centre, nearest lattice heading)
+        radius = 0.5 * math.hypot(config.footprint_length, config.footprint_width) + grid.resolution
+        cells = grid.cells_in_circle((start[0], start[1]), radius)
+        under = values[cells[:, 0], cells[:, 1]]
+        changed += int(np.isnan(under).sum())  # +-inf stays: the planner refuses it, naming the cell
+        values[cells[:, 0], cells[:, 1]] = np.where(np.isnan(under), config.unknown_cost, under)
+    if config.scan_gaps and config.unknown != "lethal":
+        values, filled = fill_scan_gaps(values, config.unknown_cost)
+        changed += filled
+    if not changed:
         return grid, layer
     copy = _core.GridMap(length=grid.length, resolution=grid.resolution, center=grid.center)
     if copy.shape != grid.shape or copy.position_of(0, 0) != grid.position_of(0, 0):
         raise RuntimeError("GridMap copy does not line up with the original")  # a defect, not bad input
-    values[cells[:, 0], cells[:, 1]] = np.where(np.isfinite(under), under, config.unknown_cost)
     copy.add_layer(layer)
-    copy[layer] = values.astype(np.float32)
+    copy[layer] = values
     return copy, layer
 
 

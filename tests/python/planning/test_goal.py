@@ -91,10 +91,11 @@ def test_a_wall_across_the_map_keeps_the_goal_on_the_robot_side():
 
 
 def test_no_candidate_the_footprint_fits_reports_why_after_the_tries():
-    # known ground only on every third cell of every third row: every pose sees ~89 % unknown
+    # known ground only on every fourth cell of every fourth row: every pose sees ~94 % unknown, and
+    # the 3-cell gaps are wider than scan gaps (planning/scan_gaps.py), so they stay unknown
     grid = _map(fill=np.nan)
     layer = grid["fused_cost"]
-    layer[::3, ::3] = 0.0
+    layer[::4, ::4] = 0.0
     goal, outcome = goal_ahead(grid, (0.0, 0.0, 0.0), 10.0, ROBOT, tries=5)
     assert (outcome.status, outcome.block_reason) == ("goal_blocked", "unknown_fraction")
     assert "5 candidate goals tried" in outcome.message
