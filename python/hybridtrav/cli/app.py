@@ -51,6 +51,9 @@ app.command("plan")(plan_command)
 from hybridtrav.cli.batch import run_many_command  # noqa: E402
 
 app.command("run-many")(run_many_command)
+from hybridtrav.cli.evaluate_worlds import evaluate_worlds_command  # noqa: E402
+
+app.command("evaluate-worlds")(evaluate_worlds_command)
 from hybridtrav.sim.cli import sim_command  # noqa: E402
 
 app.command("sim")(sim_command)

@@ -39,9 +39,16 @@ from hybridtrav.evaluation.worlds_drives import (  # noqa: F401  (re-exported)
 log = logging.getLogger(__name__)
 
 # Seeds of record (never 0, the demo's world). The investigation seeds were looked at while fixing
-# the definition of lethal (docs/lethal.md); the held-out ones were not, until the final run.
+# the definition of lethal (docs/lethal.md). The first held-out seeds were held out until the run of
+# 2026-12-16 and looked at afterwards (session 3, planning failures); the fresh ones were simulated
+# and scored once, after the session-3 changes were final.
 INVESTIGATION_SEEDS = (11, 23, 37, 41)
-HELDOUT_SEEDS = (5, 17, 29, 53, 61, 73)
+FIRST_HELDOUT_SEEDS = (5, 17, 29, 53, 61, 73)
+FRESH_HELDOUT_SEEDS = (83, 89, 97, 107, 113, 127)
+HELDOUT_SEEDS = FIRST_HELDOUT_SEEDS + FRESH_HELDOUT_SEEDS
+ALL_SEEDS = INVESTIGATION_SEEDS + HELDOUT_SEEDS
+SEED_GROUPS = {"investigation": INVESTIGATION_SEEDS, "held-out 12-16 (seen since)": FIRST_HELDOUT_SEEDS,
+               "fresh held-out": FRESH_HELDOUT_SEEDS}
 QUICK_SEEDS = (11, 23)
 
 
@@ -69,6 +76,7 @@ class WorldRow:
     false_lethal_causes: dict[str, int] = field(default_factory=dict)
     plan: dict = field(default_factory=dict)
     seconds: float = 0.0
+    group: str = ""  # the seed group it belongs to (SEED_GROUPS), "" for none
 
 
 def truth_on_grid(truth, grid) -> dict[str, np.ndarray]:
@@ -162,14 +170,16 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
                     out_dir: Optional[str | Path] = None, cache_dir: str | Path = DEFAULT_CACHE,
                     heldout: Sequence[int] = HELDOUT_SEEDS, robot: str = "warthog",
                     plan: Optional[Callable] = None, progress: Optional[Callable[[str], None]] = None,
-                    segmenter_seeds: Optional[dict[str, Sequence[int]]] = None):
+                    segmenter_seeds: Optional[dict[str, Sequence[int]]] = None,
+                    groups: Optional[dict[str, Sequence[int]]] = None):
     """Evaluate every segmenter on every world; returns ``WorldsResults`` (written to ``out_dir`` when given).
 
     ``plan`` is the planning function (``worlds_planning.footprint_planner`` by default; swap in
     another planner with the same signature). ``heldout`` lists the seeds marked held-out in the tables.
     ``segmenter_seeds`` restricts a segmenter to some of the seeds (e.g. ERFNet, which costs 5-30 s
     per frame on a loaded 2-core machine, to the worlds whose masks are cached); the tables say how
-    many worlds each aggregate covers.
+    many worlds each aggregate covers. ``groups`` names groups of seeds aggregated apart in the tables
+    (``SEED_GROUPS`` by default).
     """
     from hybridtrav.evaluation.worlds_planning import footprint_planner, plan_world
     from hybridtrav.evaluation.worlds_report import WorldsResults
@@ -186,6 +196,7 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
     # camera visibility comes from the oracle's run: run it first
     segmenters.sort(key=lambda s: (s != "oracle", s == "none"))
     say = progress or (lambda message: log.info("%s", message))
+    group_of = {int(s): name for name, members in (SEED_GROUPS if groups is None else groups).items() for s in members}
     rows: list[WorldRow] = []
     started = time.perf_counter()
     for seed in seeds:
@@ -208,7 +219,7 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
             plan_row = plan_world(grid, pose, on_grid, truth, config, planner)
             rows.append(WorldRow(seed, name, seed in heldout, scores["lidar"], scores["lidar_camera"],
                                  scores["misses"], scores["false_lethal_causes"], plan_row,
-                                 time.perf_counter() - t))
+                                 time.perf_counter() - t, group_of.get(seed, "")))
             row = rows[-1]
             say(f"world {seed} {name}: recall {row.lidar_camera.recall:.3f} (LIDAR cells {row.lidar.recall:.3f}), "
                 f"false lethal {row.lidar_camera.false_lethal:.4f} ({row.lidar.false_lethal:.4f}), "

@@ -66,9 +66,15 @@ class WorldsResults:
     def seeds(self) -> list[int]:
         return list(dict.fromkeys(r.seed for r in self.rows))
 
-    def aggregate(self, segmenter: str, heldout: Optional[bool] = None) -> dict:
-        """Mean and worst of the scores over the worlds of ``segmenter`` (held-out only, others only, all)."""
-        rows = [r for r in self.rows if r.segmenter == segmenter and (heldout is None or r.heldout == heldout)]
+    @property
+    def groups(self) -> list[str]:
+        return [g for g in dict.fromkeys(r.group for r in self.rows) if g]
+
+    def aggregate(self, segmenter: str, heldout: Optional[bool] = None, group: Optional[str] = None) -> dict:
+        """Mean and worst of the scores over the worlds of ``segmenter`` (held-out only, others only, all;
+        or one seed group)."""
+        rows = [r for r in self.rows if r.segmenter == segmenter and (heldout is None or r.heldout == heldout)
+                and (group is None or r.group == group)]
         out: dict = {"worlds": len(rows)}
         for cells in ("lidar", "lidar_camera"):
             rec = [getattr(r, cells).recall for r in rows]
@@ -104,7 +110,8 @@ class WorldsResults:
                "heldout": sorted({r.seed for r in self.rows if r.heldout}), **self.extra}
         for name in self.segmenters:
             out[name] = {"all": self.aggregate(name), "heldout": self.aggregate(name, True),
-                         "investigation": self.aggregate(name, False)}
+                         "investigation": self.aggregate(name, False),
+                         "groups": {g: self.aggregate(name, group=g) for g in self.groups}}
         if "oracle" in self.segmenters:
             out["oracle_targets"] = self.targets("oracle")
         return out
@@ -138,8 +145,10 @@ class WorldsResults:
                   " | false LIDAR mean / worst % | plan success | points on true lethal | cost / optimum mean |",
                   "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for name in self.segmenters:
-            for label, held in (("all", None), ("held-out", True), ("investigation", False)):
-                a = self.aggregate(name, held)
+            splits = [("all", None, None)] + ([(g, None, g) for g in self.groups] if self.groups else
+                                              [("held-out", True, None), ("investigation", False, None)])
+            for label, held, group in splits:
+                a = self.aggregate(name, held, group)
                 c, li, p = a["lidar_camera"], a["lidar"], a["plan"]
                 ratio = "-" if p["cost_ratio_mean"] is None else f"{p['cost_ratio_mean']:.3f}"
                 lines.append(
