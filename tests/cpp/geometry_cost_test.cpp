@@ -68,6 +68,28 @@ TEST(GeometricTraversability, AddsTheFourLayersOnARamp) {
     EXPECT_TRUE(std::isnan(map.at("geometric_cost", {0, 0})));  // corner: no plane fit
 }
 
+TEST(GeometricTraversability, AStepIsNotASlopeBesideIt) {
+    // A 0.5 m ledge at x = 0 (docs/lethal.md, rules 2 and 3). Plane fit 5 x 5 (radius 0.3 m). Only
+    // the two columns whose 3 x 3 window holds both levels are lethal (step 0.5, N = 14 >= 12).
+    // One column further out the plane over 5 columns [0 0 0 0 0.5] has gradient 1 (45 deg > 0.5 rad)
+    // and residuals [0.1 0 -0.1 -0.2 0.2] (std 0.14 > 0.1): both over their limits, but the cell's own
+    // 3 x 3 range is 0 and a lethal step lies in its window, so they count at their limits:
+    // t_g = 0.5 + 0.3 + 0.2 x 0 = 0.8, costly, not lethal. Two columns out the window is flat: 0.
+    const GridMap flat_then_high = geometry_test::map_of(4.0, 0.1, [](double x, double) { return x < 0 ? 0.0 : 0.5; });
+    GridMap map = flat_then_high;
+    compute_geometric_traversability(map, config());
+    const int edge = index_of(map.geometry(), {0.0, 0.0})->col;  // first high column (x = 0)
+    const int row = 20;
+    EXPECT_FLOAT_EQ(map.at("geometric_cost", {row, edge - 1}), 1.0f);
+    EXPECT_FLOAT_EQ(map.at("geometric_cost", {row, edge}), 1.0f);
+    for (int col : {edge - 2, edge + 1}) {
+        EXPECT_NEAR(map.at("slope", {row, col}), M_PI / 4, 1e-4) << "col " << col;  // the layer keeps it
+        EXPECT_NEAR(map.at("geometric_cost", {row, col}), 0.8, 1e-6) << "col " << col;
+    }
+    EXPECT_NEAR(map.at("geometric_cost", {row, edge - 3}), 0.0, 1e-6);
+    EXPECT_NEAR(map.at("geometric_cost", {row, edge + 2}), 0.0, 1e-6);
+}
+
 TEST(GeometricTraversability, RefusesBadInput) {
     GridMap map({2.0, 2.0}, 0.1, {0.0, 0.0});
     EXPECT_THROW(compute_geometric_traversability(map, config()), std::invalid_argument);  // no elevation
