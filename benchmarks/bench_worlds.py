@@ -1,4 +1,4 @@
-"""Multi-world evaluation as a benchmark: the pipeline on 10 simulated worlds, three segmenters.
+"""Multi-world evaluation as a benchmark: the pipeline on 16 simulated worlds, three segmenters.
 
 Figures (``hybridtrav.evaluation.worlds``; definitions in docs/lethal.md and the module docstring):
 per segmenter, the mean and worst true-obstacle recall and false lethal share on the cells seen by
@@ -6,6 +6,9 @@ LIDAR and camera and on the cells seen by the LIDAR, plan success, path points o
 and the planned path's cost over the true-map optimum; and the wall time of the whole evaluation
 (simulation of uncached worlds included), run at ``nice -n 10`` on the shared 2-core machine.
 
+The worlds are the seeds of record (``evaluation/worlds.py``): 4 investigation worlds, 6 held out
+until 2026-12-16 and 6 fresh held-out ones (simulated and scored once, after the session-3 changes),
+aggregated per group. The same evaluation is the command ``hybridtrav evaluate-worlds``.
 ``--quick`` (and ``make bench`` with quick set): 2 worlds x 10 frames, oracle and geometry only.
 The full run writes the per-world tables to ``benchmarks/results/worlds.md`` and the plot to
 ``docs/images/worlds_recall_false_lethal.png``. Run alone with
@@ -69,6 +72,15 @@ def rows_of(results, time_note: str = "") -> list[dict]:
         rows.append({"figure": f"{name}: planned path cost / true-map optimum, mean",
                      "value": math.nan if p["cost_ratio_mean"] is None else round(p["cost_ratio_mean"], 3),
                      "unit": "x", "target": "<= 1.10 (oracle)"})
+        for group in results.groups:  # per seed group: the L+C figures the targets are on, and plans
+            g = results.aggregate(name, group=group)
+            c, gp = g["lidar_camera"], g["plan"]
+            for key, label in (("recall_mean", "recall mean"), ("recall_worst", "recall worst world"),
+                               ("false_lethal_worst", "false lethal worst world")):
+                rows.append({"figure": f"{name}, {group} ({g['worlds']} worlds): {label}, LIDAR+camera cells",
+                             "value": math.nan if c[key] is None else round(100 * c[key], 2), "unit": "%"})
+            rows.append({"figure": f"{name}, {group}: plan success", "value": gp["success"],
+                         "unit": f"of {gp['worlds_with_true_path']}"})
     return rows
 
 
