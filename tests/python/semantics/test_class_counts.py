@@ -128,13 +128,15 @@ def test_probability_path_refusals():
 
 
 # sha256 of the float32 layers after two oracle frames of the real RELLIS-3D sample, computed with
-# main's code at 635dd94 (before issue 15): eq. 5 and the one-hot path must stay bit for bit.
+# main's code at 635dd94 (before issue 15): eq. 5 and the one-hot path must stay bit for bit. The
+# geometric and fused costs were recomputed once, at e212ef3 (the step filter follows docs/lethal.md
+# rules 2 and 3: the map's step band was wrong); the semantic layers are 635dd94's.
 MAIN_635DD94 = {
-    "geometric_cost": "5008edb394e47dd76a5174e5bef89840380946b73640ae93177f7513f0becba1",
+    "geometric_cost": "6c5224483e54559629327fc6c29f0adb938ca467e885c2263eda7c849470d3e4",
     "semantic_class": "e1923b45207e1d386080beabd08a859b9394238b82e8aa0fdf682bf96125ed04",
     "semantic_confidence": "8fe4e3ad852f7969a01d2d94264d408a950d9da83a315f58dfa883250b7fae10",
     "semantic_cost": "c06fd95ae58e30c64ab1bf9dfb9231d2bacf0aa65b3f30ea4a92a9209ae56957",
-    "fused_cost": "f7e367a4a426a7d1a2d254f3f7757b7c92dbdec65ebfd039371edfbf9c8d0e43",
+    "fused_cost": "9ea8f78d5daad219eb300013946292e9ed935dca615f85b84d7f8d88a0c45ed5",
 }
 
 
