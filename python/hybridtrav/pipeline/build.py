@@ -77,4 +77,5 @@ def make_risk_fusion(config: PipelineConfig):
 
     fusion = config.fusion
     return RiskFusion(config.semantic_costs, fusion.prior, prior_strength=fusion.prior_strength,
-                      cvar_alpha=fusion.cvar_alpha, alpha=fusion.alpha, beta=fusion.beta)
+                      cvar_alpha=fusion.cvar_alpha, alpha=fusion.alpha, beta=fusion.beta,
+                      geometry=config.robot_preset().geometric, sigma_factor=config.mapper.bounds.sigma_factor)

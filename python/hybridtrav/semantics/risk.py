@@ -21,10 +21,13 @@ import yaml
 from hybridtrav.config.loading import shipped_config
 from hybridtrav.semantics.costs import SemanticCostTable, load_semantic_costs
 
-__all__ = ["RiskFusion", "load_class_prior", "counted_class_ids", "DEFAULT_PRIOR_PATH", "check_cvar_alpha"]
+__all__ = ["RiskFusion", "load_class_prior", "counted_class_ids", "DEFAULT_PRIOR_PATH", "check_cvar_alpha",
+           "load_slope_prior"]
 
 DEFAULT_PRIOR_PATH = shipped_config("class_prior.yaml")
 PRIOR_SUM_TOLERANCE = 1e-3
+RISK_OUTPUT_LAYERS = ("traversable_probability", "expected_cost", "risk_cost", "semantic_expected_cost",
+                      "semantic_cost_std")
 
 
 def check_cvar_alpha(cvar_alpha: Any) -> float:
@@ -42,22 +45,17 @@ def counted_class_ids(cost_table: SemanticCostTable) -> list[int]:
     return [int(i) for i in np.flatnonzero(~np.isnan(cost_table.cost_lookup()))]
 
 
-def load_class_prior(prior: str | Path | Mapping[str, float] | None, cost_table: SemanticCostTable) -> np.ndarray:
-    """The prior over ``counted_class_ids(cost_table)`` (float64, sums to 1) from a YAML file with a
-    ``frequencies`` mapping (class name -> frequency), such a mapping itself, or None (the shipped one).
+def _read_prior_file(prior: str | Path | None) -> tuple[dict, str]:
+    path = Path(prior) if prior is not None else DEFAULT_PRIOR_PATH
+    if not path.is_file():
+        raise FileNotFoundError(f"class prior not found: {path}")
+    data = yaml.safe_load(path.read_text()) or {}
+    if not isinstance(data, dict) or not isinstance(data.get("frequencies"), dict):
+        raise ValueError(f"{path}: expected a mapping with a 'frequencies' mapping (class name -> frequency)")
+    return data, str(path)
 
-    Classes left out get 0. Refused (ValueError naming the class or the sum): unknown or no-update class
-    names, negative or non-finite values, frequencies that do not sum to 1 within 1e-3.
-    """
-    source = "<dict>"
-    if prior is None or isinstance(prior, (str, Path)):
-        path = Path(prior) if prior is not None else DEFAULT_PRIOR_PATH
-        if not path.is_file():
-            raise FileNotFoundError(f"class prior not found: {path}")
-        data = yaml.safe_load(path.read_text()) or {}
-        if not isinstance(data, dict) or not isinstance(data.get("frequencies"), dict):
-            raise ValueError(f"{path}: expected a mapping with a 'frequencies' mapping (class name -> frequency)")
-        prior, source = data["frequencies"], str(path)
+
+def _prior_vector(prior: Any, cost_table: SemanticCostTable, source: str) -> np.ndarray:
     if not isinstance(prior, Mapping):
         raise TypeError(f"prior must be a YAML path, a mapping of class names to frequencies or None, "
                         f"got {type(prior).__name__}")
@@ -78,18 +76,57 @@ def load_class_prior(prior: str | Path | Mapping[str, float] | None, cost_table:
     return vector / total
 
 
+def load_class_prior(prior: str | Path | Mapping[str, float] | None, cost_table: SemanticCostTable) -> np.ndarray:
+    """The prior over ``counted_class_ids(cost_table)`` (float64, sums to 1) from a YAML file with a
+    ``frequencies`` mapping (class name -> frequency), such a mapping itself, or None (the shipped one).
+
+    Classes left out get 0. Refused (ValueError naming the class or the sum): unknown or no-update class
+    names, negative or non-finite values, frequencies that do not sum to 1 within 1e-3.
+    """
+    if prior is None or isinstance(prior, (str, Path)):
+        data, source = _read_prior_file(prior)
+        return _prior_vector(data["frequencies"], cost_table, source)
+    return _prior_vector(prior, cost_table, "<dict>")
+
+
+def load_slope_prior(prior: str | Path | Mapping[str, float] | None,
+                     cost_table: SemanticCostTable) -> tuple[tuple[float, ...], np.ndarray] | None:
+    """The prior by ground slope of a YAML file's optional ``by_slope`` list (``below_deg``: the bin's
+    upper edge in degrees, ascending; ``frequencies``: as above): (upper edges in radians of all bins
+    but the last, (bins, classes) table), or None without one (a mapping, or a file without it)."""
+    if not (prior is None or isinstance(prior, (str, Path))):
+        return None
+    data, source = _read_prior_file(prior)
+    bins = data.get("by_slope")
+    if bins is None:
+        return None
+    if not isinstance(bins, list) or not bins or not all(isinstance(b, dict) for b in bins):
+        raise ValueError(f"{source}: by_slope must be a list of {{below_deg, frequencies}} mappings")
+    edges = [b.get("below_deg") for b in bins]
+    if any(isinstance(e, bool) or not isinstance(e, (int, float)) or not 0 < e <= 90 for e in edges) \
+            or sorted(set(edges)) != edges:
+        raise ValueError(f"{source}: by_slope below_deg must be ascending numbers in (0, 90], got {edges}")
+    table = np.stack([_prior_vector(b.get("frequencies"), cost_table, f"{source} by_slope[{i}]")
+                      for i, b in enumerate(bins)])
+    return tuple(math.radians(e) for e in edges[:-1]), table
+
+
 class RiskFusion:
     """The risk layers of a map (see the module docstring and docs/risk.md).
 
     ``cost_table``: a SemanticCostTable, a cost YAML path or None (shipped); ``prior``: see
     ``load_class_prior``; ``prior_strength``: pseudo-observations the prior is worth (> 0);
     ``cvar_alpha`` in (0, 1); ``alpha``, ``beta``: the eq. 5 weights of the non-lethal cost
-    (normalised); ``lethal``: costs at or above it are lethal.
+    (normalised); ``lethal``: costs at or above it are lethal. ``geometry`` (the robot's
+    GeometricConfig; the pipeline passes it) makes ``compute`` first rewrite the geometric lethal
+    probability under docs/lethal.md's definition (``semantics/risk_geometry.py``; ``sigma_factor`` =
+    the mapper's bounds factor); None keeps the core's t_g-shaped exceedances.
     """
 
     def __init__(self, cost_table: SemanticCostTable | str | Path | None = None,
                  prior: str | Path | Mapping[str, float] | None = None, *, prior_strength: float = 1.0,
-                 cvar_alpha: float = 0.9, alpha: float = 0.5, beta: float = 0.5, lethal: float = 1.0) -> None:
+                 cvar_alpha: float = 0.9, alpha: float = 0.5, beta: float = 0.5, lethal: float = 1.0,
+                 geometry: Any = None, sigma_factor: float = 2.0) -> None:
         if cost_table is None or isinstance(cost_table, (str, Path)):
             cost_table = load_semantic_costs(cost_table)
         self.cost_table = cost_table
@@ -104,9 +141,16 @@ class RiskFusion:
         lookup = cost_table.cost_lookup()
         self.class_costs = [float(lookup[i]) for i in self.class_ids]
         self.prior = load_class_prior(prior, cost_table)
+        self.slope_prior = load_slope_prior(prior, cost_table)
         self.prior_strength = float(prior_strength)
         self.semantic_weight = float(alpha) / float(alpha + beta)
         self.lethal = float(lethal)
+        for name in ("critical_step", "critical_slope", "step_first_radius", "plane_fit_radius"):
+            if geometry is not None and not hasattr(geometry, name):
+                raise TypeError(f"geometry must be a GeometricConfig (with {name}), got {type(geometry).__name__}")
+        if not (math.isfinite(sigma_factor) and sigma_factor > 0):
+            raise ValueError(f"sigma_factor must be > 0, got {sigma_factor}")
+        self.geometry, self.sigma_factor = geometry, float(sigma_factor)
 
     def compute(self, grid_map: Any, evidence: Any = None) -> Any:
         """Write the risk layers into ``grid_map`` from its geometric uncertainty layers and the count
@@ -115,7 +159,35 @@ class RiskFusion:
 
         if not isinstance(grid_map, _core.GridMap):
             raise TypeError(f"grid_map must be a hybridtrav.GridMap, got {type(grid_map).__name__}")
-        _core.compute_risk(grid_map, grid_map if evidence is None else evidence, self.class_ids, self.class_costs,
-                           self.prior.tolist(), prior_strength=self.prior_strength, cvar_alpha=self.cvar_alpha,
-                           semantic_weight=self.semantic_weight, lethal=self.lethal)
+        if self.geometry is not None:
+            from hybridtrav.semantics.risk_geometry import lethal_probability
+
+            lethal_probability(grid_map, self.geometry, self.sigma_factor)
+        evidence = grid_map if evidence is None else evidence
+        self._compute(grid_map, evidence, self.prior)
+        if self.slope_prior is None or "slope" not in grid_map:
+            return grid_map
+        # A prior per slope bin (water is level): the core takes one prior, so each bin's is run over
+        # the map and its cells kept; cells of unknown slope keep the pooled prior's values above.
+        edges, table = self.slope_prior
+        slope = np.array(grid_map["slope"])
+        known = np.isfinite(slope)
+        bins = np.digitize(np.where(known, slope, 0.0), edges)
+        pooled = {name: np.array(grid_map[name]) for name in RISK_OUTPUT_LAYERS}
+        for b, prior in enumerate(table):
+            cells = known & (bins == b)
+            if not cells.any():
+                continue
+            self._compute(grid_map, evidence, prior)
+            for name in RISK_OUTPUT_LAYERS:
+                pooled[name][cells] = np.array(grid_map[name])[cells]
+        for name, values in pooled.items():
+            grid_map[name] = values
         return grid_map
+
+    def _compute(self, grid_map: Any, evidence: Any, prior: np.ndarray) -> None:
+        from hybridtrav import _core
+
+        _core.compute_risk(grid_map, evidence, self.class_ids, self.class_costs, prior.tolist(),
+                           prior_strength=self.prior_strength, cvar_alpha=self.cvar_alpha,
+                           semantic_weight=self.semantic_weight, lethal=self.lethal)

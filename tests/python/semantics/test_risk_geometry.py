@@ -1,0 +1,125 @@
+"""The geometric lethal probability under docs/lethal.md's definition (semantics/risk_geometry.py) and the
+slope-conditioned class prior (semantics/risk.py), against values worked out by hand.
+
+Warthog: h_crit 0.20 m over the 3 x 3 wheel window, s_crit 30 deg over one-sided differences of 4 cells
+(0.4 m) at 0.1 m; bounds = elevation -/+ 2 sigma."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hybridtrav import GridMap
+from hybridtrav.config.settings import load_pipeline_config
+from hybridtrav.layers import (GEOMETRIC_LETHAL_PROBABILITY, GEOMETRIC_SAFE_COST, RISK_COST,
+                               TRAVERSABLE_PROBABILITY, semantic_count_layer)
+from hybridtrav.semantics.risk import RiskFusion, load_slope_prior
+from hybridtrav.semantics.risk_geometry import exceed_probability, lethal_probability
+
+GEOMETRY = load_pipeline_config(None, {"robot": "warthog"}, use_environment=False).robot_preset().geometric
+
+
+def map_of(elevation: np.ndarray, sigma: float) -> GridMap:
+    rows, cols = elevation.shape
+    grid = GridMap(length=(cols * 0.1, rows * 0.1), resolution=0.1, center=(0.0, 0.0))
+    assert grid.shape == elevation.shape
+    for name, values in (("elevation", elevation), ("variance", np.full(elevation.shape, sigma**2)),
+                         ("upper_bound", elevation + 2 * sigma), ("lower_bound", elevation - 2 * sigma),
+                         ("slope_exceed_probability", np.zeros(elevation.shape))):
+        grid.add_layer(name)
+        grid[name] = values.astype(np.float32)
+    return grid
+
+
+def layer(grid, name):
+    return np.array(grid[name], dtype=np.float64)
+
+
+def test_a_ledge_is_lethal_only_where_the_wheel_window_holds_both_levels():
+    elevation = np.zeros((20, 30))
+    elevation[:, 15:] = 0.5  # a 0.5 m ledge between columns 14 and 15
+    grid = lethal_probability(map_of(elevation, 0.001), GEOMETRY, 2.0)
+    step, p = layer(grid, "step_exceed_probability")[10], layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[10]
+    np.testing.assert_array_equal(step[12:18], [0, 0, 1, 1, 0, 0])  # the core's 7 x 7 window: columns 11-18
+    # slope: at column 14 the backward difference is 0, the forward one 1.25 -> they disagree -> 0
+    np.testing.assert_array_equal(layer(grid, "slope_exceed_probability")[10, 8:22], 0)
+    np.testing.assert_array_equal(p[12:18], [0, 0, 1, 1, 0, 0])
+
+
+def test_a_step_below_the_limit_whose_upper_bound_is_above_it():
+    elevation = np.zeros((9, 9))
+    elevation[:, 5:] = 0.15  # 0.15 m step, sigma 5 cm: upper bound 0.25 - (-0.10) = 0.35 m
+    grid = lethal_probability(map_of(elevation, 0.05), GEOMETRY, 2.0)
+    sd = (0.35 - 0.15) / (2 * math.sqrt(2))  # 0.0707 m
+    expected = 0.5 * math.erfc((0.2 - 0.15) / sd / math.sqrt(2))  # 1 - Phi(0.707) = 0.2398
+    assert layer(grid, "step_exceed_probability")[4, 4] == pytest.approx(expected, abs=1e-6)
+    assert expected == pytest.approx(0.2398, abs=1e-4)
+    # one level in the window: the raw step is 0, its upper bound 0.2 m: P(step > 0.2) = 1 - Phi(2.83)
+    assert layer(grid, "step_exceed_probability")[4, 1] == pytest.approx(0.5 * math.erfc(0.2 / sd / math.sqrt(2)), abs=1e-6)
+
+
+@pytest.mark.parametrize("degrees, expected", [(40.0, 1.0), (20.0, 0.0)])
+def test_an_incline_past_the_limit_is_lethal_by_slope(degrees, expected):
+    rows, cols = 20, 20
+    elevation = np.tile(np.arange(cols) * 0.1 * math.tan(math.radians(degrees)), (rows, 1))
+    grid = map_of(elevation, 0.001)
+    grid["slope_exceed_probability"] = np.full((rows, cols), 0.5, np.float32)  # overwritten where known
+    lethal_probability(grid, GEOMETRY, 2.0)
+    # the wheel window spans 0.2 m: a 40 deg incline rises 0.168 m over it (< h_crit), so the slope decides
+    assert layer(grid, "slope_exceed_probability")[10, 10] == expected
+    assert layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[10, 10] == expected
+
+
+def test_unknown_elevation_stays_unknown():
+    elevation = np.zeros((9, 9))
+    elevation[4, 4] = np.nan
+    grid = lethal_probability(map_of(elevation, 0.01), GEOMETRY, 2.0)
+    assert np.isnan(layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[4, 4])
+    assert layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[4, 5] == 0.0
+
+
+def test_exceed_probability_hard_threshold_and_tails():
+    np.testing.assert_array_equal(exceed_probability(np.array([0.1, 0.3]), 0.0, 0.2), [0.0, 1.0])
+    assert exceed_probability(np.array([0.2]), np.array([0.05]), 0.2)[0] == pytest.approx(0.5)
+    assert exceed_probability(np.array([0.0]), np.array([0.01]), 0.2)[0] == 0.0  # 20 sd below
+    assert np.isnan(exceed_probability(np.array([np.nan]), 0.1, 0.2)[0])
+
+
+SLOPE_PRIOR = """frequencies: {grass: 0.8, water: 0.2}
+by_slope:
+  - below_deg: 1.0
+    frequencies: {grass: 0.5, water: 0.5}
+  - below_deg: 90.0
+    frequencies: {grass: 1.0}
+"""
+
+
+def test_the_prior_follows_the_ground_slope(tmp_path):
+    path = tmp_path / "prior.yaml"
+    path.write_text(SLOPE_PRIOR)
+    fusion = RiskFusion(prior=path, cvar_alpha=0.9)
+    edges, table = load_slope_prior(path, fusion.cost_table)
+    assert edges == pytest.approx((math.radians(1.0),)) and table.shape == (2, len(fusion.class_ids))
+    grid = GridMap(length=(3.0, 1.0), resolution=1.0, center=(0.0, 0.0))
+    for name, value in (("elevation", 0.0), (GEOMETRIC_LETHAL_PROBABILITY, 0.0), (GEOMETRIC_SAFE_COST, 0.0)):
+        grid.add_layer(name, value)
+    grid.add_layer(semantic_count_layer(3), 0.0)  # no class evidence anywhere: LIDAR-only cells
+    grid.add_layer("slope")
+    grid["slope"] = np.array([[0.0, math.radians(5.0), np.nan]], np.float32)  # level, 5 deg, unknown
+    fusion.compute(grid)
+    # level: half water; 5 deg: grass only (hazards absent: the cell may read free of class risk,
+    # a grass atom 0.5 * 0.1); unknown slope: the pooled table, 20 % water >= 1 - alpha -> lethal
+    np.testing.assert_allclose(layer(grid, TRAVERSABLE_PROBABILITY)[0], [0.5, 1.0, 0.8], atol=1e-6)
+    np.testing.assert_allclose(layer(grid, RISK_COST)[0], [1.0, 0.05, 1.0], atol=1e-6)
+
+
+def test_bad_slope_bins_are_refused(tmp_path):
+    path = tmp_path / "prior.yaml"
+    path.write_text(SLOPE_PRIOR.replace("below_deg: 1.0", "below_deg: 95.0"))
+    with pytest.raises(ValueError, match="below_deg"):
+        RiskFusion(prior=path)
+    path.write_text(SLOPE_PRIOR.replace("{grass: 1.0}", "{grass: 0.7}"))
+    with pytest.raises(ValueError, match=r"by_slope\[1\].*sum to 1"):
+        RiskFusion(prior=path)
