@@ -12,7 +12,7 @@ band held two thirds of the cells with P < 0.1, most of the calibration error; d
 
 ``lethal_probability(grid, geometry, sigma_factor)`` recomputes, in the same Gaussian model as the core:
 
-* ``step_exceed_probability`` from the wheel-window range r1 = max - min of the elevation, its upper
+* ``step_exceed_probability`` (times g, below) from the wheel-window range r1 = max - min of the elevation, its upper
   bound u1 = max(upper_bound) - min(lower_bound) over the same window, sd = (u1 - r1) / (s sqrt 2)
   (as the core's; sd = sqrt(2 v) where the bounds are unknown);
 * ``slope_exceed_probability`` from the gentler one-sided gradient (gx, gy); each difference of two
@@ -20,10 +20,17 @@ band held two thirds of the cells with P < 0.1, most of the calibration error; d
   axes' spreads; where neither side of an axis is known the core's plane-fit value is kept;
 * ``geometric_lethal_probability`` = 1 - (1 - P_slope)(1 - P_step); the core's roughness exceedance
   stays in its layer (and in ``geometric_safe_cost``, the non-lethal cost) but is not a lethal event.
-  Unknown as the core: NaN when a term is unknown unless the known one is >= 0.5.
+  Unknown as the core: NaN when a term is unknown unless the known one is >= 0.5 (for the step:
+  its exceedance before g).
 
-Cells next to a tall object still read lethal by the step (their wheel window holds the object); the
-truth calls them lethal only when the object's class is (a bush is not): the residual error, reported.
+**Whose step?** The map's surface includes what stands on the ground, the definition's step is the
+ground's: a cell beside a tree trunk, or under a bush, has a wheel-window range far over h_crit and
+is not lethal (the trunk's own cells are, by class; a bush is costly, not lethal). Geometry alone
+cannot tell a ledge from an object, so the step term is P_step = g * P(range > h_crit), g =
+``STEP_GROUND_SHARE``: the share of cells with P(range > h_crit) >= 0.5 that are truly lethal, measured
+on the calibration training worlds 101-104 (oracle, 40-frame drives: 0.513, 0.538, 0.464, 0.597;
+pooled 3054 / 5835 = 0.523; benchmarks/risk_calibration.py). With g above 1 - cvar_alpha such a cell
+still has risk_cost 1 (lethal for the planner); the probability says how often it truly is.
 """
 
 from __future__ import annotations
@@ -33,7 +40,9 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["exceed_probability", "lethal_probability", "wheel_window_range", "gentler_gradient"]
+STEP_GROUND_SHARE = 0.52
+
+__all__ = ["STEP_GROUND_SHARE", "exceed_probability", "lethal_probability", "wheel_window_range", "gentler_gradient"]
 
 
 def exceed_probability(mean: np.ndarray, sd: np.ndarray, limit: float) -> np.ndarray:
@@ -106,15 +115,19 @@ def gentler_gradient(z: np.ndarray, v: np.ndarray, half: int, resolution: float,
     return gradient, variance
 
 
-def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0) -> Any:
+def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0,
+                       step_ground_share: float = STEP_GROUND_SHARE) -> Any:
     """Rewrite ``step_exceed_probability``, ``slope_exceed_probability`` and
     ``geometric_lethal_probability`` of ``grid`` (after ``compute_uncertainty``) as the module docstring
     says. ``geometry``: the robot's GeometricConfig (critical_step, critical_slope in rad,
-    step_first_radius, plane_fit_radius); ``sigma_factor``: the mapper's bounds factor s."""
+    step_first_radius, plane_fit_radius); ``sigma_factor``: the mapper's bounds factor s;
+    ``step_ground_share``: g in (0, 1] (1: every step over h_crit is the ground's)."""
     from hybridtrav.sim.ground_truth import window_half_width
 
     if not (math.isfinite(sigma_factor) and sigma_factor > 0):
         raise ValueError(f"sigma_factor must be > 0, got {sigma_factor}")
+    if not 0.0 < step_ground_share <= 1.0:
+        raise ValueError(f"step_ground_share must lie in (0, 1], got {step_ground_share}")
     for name in ("elevation", "variance", "upper_bound", "lower_bound", "slope_exceed_probability"):
         if name not in grid:
             raise KeyError(f"the geometric lethal probability needs the layer {name!r}; run compute() and "
@@ -128,7 +141,7 @@ def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0) -> A
               - _window(np.array(grid["lower_bound"], dtype=np.float64), first, False)) - step
     sd_step = np.where(np.isfinite(spread), np.clip(spread, 0.0, None) / (sigma_factor * math.sqrt(2.0)),
                        np.sqrt(2.0 * v))
-    p_step = exceed_probability(step, sd_step, float(geometry.critical_step))
+    p_step = step_ground_share * exceed_probability(step, sd_step, float(geometry.critical_step))
     half = window_half_width(float(geometry.plane_fit_radius), res)
     gx, vx = gentler_gradient(z, v, half, res, axis=1)
     gy, vy = gentler_gradient(z, v, half, res, axis=0)
@@ -138,7 +151,7 @@ def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0) -> A
     keep = lambda p: np.nan_to_num(p, nan=0.0)  # noqa: E731
     p_lethal = 1.0 - (1.0 - keep(p_slope)) * (1.0 - keep(p_step))
     with np.errstate(invalid="ignore"):
-        decided = (p_slope >= 0.5) | (p_step >= 0.5)
+        decided = (p_slope >= 0.5) | (p_step >= 0.5 * step_ground_share)
     p_lethal = np.where((np.isfinite(p_slope) & np.isfinite(p_step)) | decided, p_lethal, np.nan)
     for name, values in (("step_exceed_probability", p_step), ("slope_exceed_probability", p_slope),
                          ("geometric_lethal_probability", p_lethal)):

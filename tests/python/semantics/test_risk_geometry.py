@@ -16,7 +16,7 @@ from hybridtrav.config.settings import load_pipeline_config
 from hybridtrav.layers import (GEOMETRIC_LETHAL_PROBABILITY, GEOMETRIC_SAFE_COST, RISK_COST,
                                TRAVERSABLE_PROBABILITY, semantic_count_layer)
 from hybridtrav.semantics.risk import RiskFusion, load_slope_prior
-from hybridtrav.semantics.risk_geometry import exceed_probability, lethal_probability
+from hybridtrav.semantics.risk_geometry import STEP_GROUND_SHARE, exceed_probability, lethal_probability
 
 GEOMETRY = load_pipeline_config(None, {"robot": "warthog"}, use_environment=False).robot_preset().geometric
 
@@ -40,18 +40,23 @@ def layer(grid, name):
 def test_a_ledge_is_lethal_only_where_the_wheel_window_holds_both_levels():
     elevation = np.zeros((20, 30))
     elevation[:, 15:] = 0.5  # a 0.5 m ledge between columns 14 and 15
-    grid = lethal_probability(map_of(elevation, 0.001), GEOMETRY, 2.0)
+    grid = lethal_probability(map_of(elevation, 0.001), GEOMETRY, 2.0, step_ground_share=1.0)
     step, p = layer(grid, "step_exceed_probability")[10], layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[10]
     np.testing.assert_array_equal(step[12:18], [0, 0, 1, 1, 0, 0])  # the core's 7 x 7 window: columns 11-18
     # slope: at column 14 the backward difference is 0, the forward one 1.25 -> they disagree -> 0
     np.testing.assert_array_equal(layer(grid, "slope_exceed_probability")[10, 8:22], 0)
     np.testing.assert_array_equal(p[12:18], [0, 0, 1, 1, 0, 0])
+    # by default a step is the ground's with the measured share g: the probability is g, not 1
+    shared = lethal_probability(map_of(elevation, 0.001), GEOMETRY, 2.0)
+    np.testing.assert_allclose(layer(shared, GEOMETRIC_LETHAL_PROBABILITY)[10, 12:18],
+                               np.array([0, 0, 1, 1, 0, 0]) * STEP_GROUND_SHARE, atol=1e-7)
+    assert STEP_GROUND_SHARE == 0.52
 
 
 def test_a_step_below_the_limit_whose_upper_bound_is_above_it():
     elevation = np.zeros((9, 9))
     elevation[:, 5:] = 0.15  # 0.15 m step, sigma 5 cm: upper bound 0.25 - (-0.10) = 0.35 m
-    grid = lethal_probability(map_of(elevation, 0.05), GEOMETRY, 2.0)
+    grid = lethal_probability(map_of(elevation, 0.05), GEOMETRY, 2.0, step_ground_share=1.0)
     sd = (0.35 - 0.15) / (2 * math.sqrt(2))  # 0.0707 m
     expected = 0.5 * math.erfc((0.2 - 0.15) / sd / math.sqrt(2))  # 1 - Phi(0.707) = 0.2398
     assert layer(grid, "step_exceed_probability")[4, 4] == pytest.approx(expected, abs=1e-6)
