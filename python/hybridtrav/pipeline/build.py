@@ -71,6 +71,23 @@ def make_projector(config: PipelineConfig, camera: CameraCalibration, size: tupl
     return SemanticProjector(pinhole, cost_table=config.semantic_costs, config=projection)
 
 
+def segmenter_confusion(config: PipelineConfig) -> Path | None:
+    """The measured confusion of the configured network (config/class_confusion_<model stem>.yaml, used
+    only when it names this model file's sha1; docs/risk.md), or None (oracle, none, other models)."""
+    import hashlib
+
+    import yaml
+
+    if config.segmentation.kind != "torchscript":
+        return None
+    model = Path(config.segmentation.model) if config.segmentation.model else demo_model_path()
+    path = Path(__file__).resolve().parents[1] / "config" / f"class_confusion_{model.stem}.yaml"
+    if not path.is_file() or not model.is_file():
+        return None
+    named = (yaml.safe_load(path.read_text()) or {}).get("model_sha1")
+    return path if named == hashlib.sha1(model.read_bytes()).hexdigest() else None
+
+
 def make_risk_fusion(config: PipelineConfig):
     """The RiskFusion of the ``fusion`` section (mode ``risk``): CVaR level, class prior, eq. 5 weights."""
     from hybridtrav.semantics.risk import RiskFusion
@@ -78,4 +95,5 @@ def make_risk_fusion(config: PipelineConfig):
     fusion = config.fusion
     return RiskFusion(config.semantic_costs, fusion.prior, prior_strength=fusion.prior_strength,
                       cvar_alpha=fusion.cvar_alpha, alpha=fusion.alpha, beta=fusion.beta,
-                      geometry=config.robot_preset().geometric, sigma_factor=config.mapper.bounds.sigma_factor)
+                      geometry=config.robot_preset().geometric, sigma_factor=config.mapper.bounds.sigma_factor,
+                      confusion=segmenter_confusion(config))

@@ -111,6 +111,27 @@ def load_slope_prior(prior: str | Path | Mapping[str, float] | None,
     return tuple(math.radians(e) for e in edges[:-1]), table
 
 
+def load_confusion(confusion: Any, cost_table: SemanticCostTable) -> np.ndarray | None:
+    """P(true class | the segmenter says class j) over ``counted_class_ids`` (rows sum to 1) from a YAML
+    file (``classes``: raw ids, ``matrix``: rows = said class, columns = true class), an array, or None."""
+    if confusion is None:
+        return None
+    ids = counted_class_ids(cost_table)
+    source = "<array>"
+    if isinstance(confusion, (str, Path)):
+        source = str(confusion)
+        data = yaml.safe_load(Path(confusion).read_text()) or {}
+        if not isinstance(data, dict) or data.get("classes") != ids:
+            raise ValueError(f"{source}: 'classes' must list the counted raw ids {ids}")
+        confusion = data.get("matrix")
+    matrix = np.asarray(confusion, dtype=np.float64)
+    if matrix.shape != (len(ids), len(ids)) or not np.isfinite(matrix).all() or (matrix < 0).any():
+        raise ValueError(f"{source}: the confusion matrix must be {len(ids)} x {len(ids)}, finite and >= 0")
+    if not np.allclose(matrix.sum(axis=1), 1.0, atol=PRIOR_SUM_TOLERANCE):
+        raise ValueError(f"{source}: every row of the confusion matrix must sum to 1")
+    return matrix / matrix.sum(axis=1, keepdims=True)
+
+
 class RiskFusion:
     """The risk layers of a map (see the module docstring and docs/risk.md).
 
@@ -120,13 +141,15 @@ class RiskFusion:
     (normalised); ``lethal``: costs at or above it are lethal. ``geometry`` (the robot's
     GeometricConfig; the pipeline passes it) makes ``compute`` first rewrite the geometric lethal
     probability under docs/lethal.md's definition (``semantics/risk_geometry.py``; ``sigma_factor`` =
-    the mapper's bounds factor); None keeps the core's t_g-shaped exceedances.
+    the mapper's bounds factor); None keeps the core's t_g-shaped exceedances. ``confusion``
+    (``load_confusion``): the segmenter's measured confusion; the counts c are read as c M (each
+    observation's class probabilities mapped to the true classes'), see docs/risk.md.
     """
 
     def __init__(self, cost_table: SemanticCostTable | str | Path | None = None,
                  prior: str | Path | Mapping[str, float] | None = None, *, prior_strength: float = 1.0,
                  cvar_alpha: float = 0.9, alpha: float = 0.5, beta: float = 0.5, lethal: float = 1.0,
-                 geometry: Any = None, sigma_factor: float = 2.0) -> None:
+                 geometry: Any = None, sigma_factor: float = 2.0, confusion: Any = None) -> None:
         if cost_table is None or isinstance(cost_table, (str, Path)):
             cost_table = load_semantic_costs(cost_table)
         self.cost_table = cost_table
@@ -142,6 +165,7 @@ class RiskFusion:
         self.class_costs = [float(lookup[i]) for i in self.class_ids]
         self.prior = load_class_prior(prior, cost_table)
         self.slope_prior = load_slope_prior(prior, cost_table)
+        self.confusion = load_confusion(confusion, cost_table)
         self.prior_strength = float(prior_strength)
         self.semantic_weight = float(alpha) / float(alpha + beta)
         self.lethal = float(lethal)
@@ -164,6 +188,30 @@ class RiskFusion:
 
             lethal_probability(grid_map, self.geometry, self.sigma_factor)
         evidence = grid_map if evidence is None else evidence
+        added = self._confused_counts(grid_map, evidence) if self.confusion is not None else []
+        evidence = grid_map if added else evidence
+        try:
+            return self._compute_priors(grid_map, evidence)
+        finally:
+            for name in added:
+                grid_map.remove_layer(name)
+
+    def _confused_counts(self, grid_map: Any, evidence: Any) -> list[str]:
+        """Write the counts c M into count layers of ``grid_map`` (removed after the computation)."""
+        names = [f"semantic_count_{i}" for i in self.class_ids]
+        counts = np.stack([np.nan_to_num(np.array(evidence[n], dtype=np.float64), nan=0.0) if n in evidence
+                           else np.zeros(grid_map.shape) for n in names], axis=-1)
+        mapped = counts @ self.confusion
+        added = []
+        for k, name in enumerate(names):
+            if name in grid_map:
+                raise ValueError(f"the map already has a layer {name!r}; pass the class counts as evidence")
+            grid_map.add_layer(name)
+            grid_map[name] = mapped[..., k].astype(np.float32)
+            added.append(name)
+        return added
+
+    def _compute_priors(self, grid_map: Any, evidence: Any) -> Any:
         self._compute(grid_map, evidence, self.prior)
         if self.slope_prior is None or "slope" not in grid_map:
             return grid_map

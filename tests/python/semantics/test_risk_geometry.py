@@ -128,3 +128,31 @@ def test_bad_slope_bins_are_refused(tmp_path):
     path.write_text(SLOPE_PRIOR.replace("{grass: 1.0}", "{grass: 0.7}"))
     with pytest.raises(ValueError, match=r"by_slope\[1\].*sum to 1"):
         RiskFusion(prior=path)
+
+
+def test_the_segmenters_confusion_maps_its_counts_to_the_true_classes():
+    from hybridtrav.semantics.risk import counted_class_ids
+
+    fusion = RiskFusion(prior={"grass": 1.0}, cvar_alpha=0.9)
+    ids = counted_class_ids(fusion.cost_table)
+    confusion = np.eye(len(ids))
+    grass, water = ids.index(3), ids.index(6)
+    confusion[grass] = 0.0
+    confusion[grass, grass] = confusion[grass, water] = 0.5  # "grass" is water half of the time
+    confused = RiskFusion(prior={"grass": 1.0}, cvar_alpha=0.9, confusion=confusion)
+    evidence = GridMap(length=(1.0, 1.0), resolution=1.0, center=(0.5, 0.5))
+    evidence.add_layer(semantic_count_layer(3), 1.0)  # seen once as grass
+    out = []
+    for f in (fusion, confused):
+        grid = GridMap(length=(1.0, 1.0), resolution=1.0, center=(0.5, 0.5))
+        for name in ("elevation", GEOMETRIC_LETHAL_PROBABILITY, GEOMETRIC_SAFE_COST):
+            grid.add_layer(name, 0.0)
+        f.compute(grid, evidence)
+        out.append(float(layer(grid, TRAVERSABLE_PROBABILITY)[0, 0]))
+        assert semantic_count_layer(3) not in grid.layers  # the mapped counts do not stay in the map
+    # p = (c M + s0 pi) / (1 + s0): water (0.5 + 0) / 2 = 0.25
+    assert out == pytest.approx([1.0, 0.75], abs=1e-6)
+    bad = confusion.copy()
+    bad[grass, water] = 0.9
+    with pytest.raises(ValueError, match="sum to 1"):
+        RiskFusion(confusion=bad)
