@@ -1,89 +1,92 @@
-"""Calibration of traversable_probability on held-out simulated worlds (issue 15; docs/risk.md).
+"""Calibration and appearance shift of the risk layers on simulated worlds (issue 15, item 4; docs/risk.md).
 
-For each seed: simulate a 40-frame drive (the simulator's default path and sensors), run the pipeline in
-fusion mode `risk`, and score the last map on every cell the LIDAR saw (finite elevation and risk layers)
-against the simulator's truth at the cell centre (ground_truth.npz `lethal`): a reliability diagram of
-traversable_probability (10 equal-width bins) and its expected calibration error, and lethal recall /
-false lethal of fused_cost (eq. 5) and risk_cost (>= 1), all on the LIDAR-seen cells (margin 0.2 m as in
-evaluation/scoring.py). Writes benchmarks/results/risk_calibration.json.
-    PYTHONPATH=python nice -n 10 python benchmarks/risk_calibration.py --seeds 101 102 --segmenter torchscript
+Per seed: a 40-frame drive (default appearance; ``--shift`` seeds also with ``--appearance shift``:
+same LIDAR, poses and labels, other images), cached under /tmp/hybridtrav_calib
+(evaluation/calibration.py); replayed in fusion mode ``risk`` (eq. 5's fused_cost is in the same map,
+unchanged) with the oracle and the shipped ERFNet (class probabilities cached per image; with its
+measured confusion, config/class_confusion_erfnet_demo.yaml, and on the shift seeds also without it:
+``torchscript_raw``). Scored on
+the last map (evaluation/risk_scores.py): the reliability of traversable_probability on every LIDAR
+cell and of semantic_confidence on the cells with class evidence; recall / false lethal of
+fused_cost >= 1 and risk_cost >= 1 on the LIDAR and the LIDAR+camera cells; LIDAR-only cells that
+read free; the planner's path on fused_cost and on risk_cost to the same goal, its points on truly
+lethal cells. Training seeds tune (risk_prior.py); held-out seeds are only reported.
+Writes benchmarks/results/risk_calibration_detail.json (one row per seed, appearance, segmenter).
+    PYTHONPATH=python nice -n 10 python benchmarks/risk_calibration.py
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
 
-from hybridtrav.config.settings import load_pipeline_config
-from hybridtrav.datasets.rellis3d_sequence import Rellis3DSequence
-from hybridtrav.evaluation.scoring import GroundTruth, cell_centres, score_lethal
-from hybridtrav.layers import ELEVATION, FUSED_COST, RISK_COST, TRAVERSABLE_PROBABILITY
-from hybridtrav.pipeline.pipeline import Pipeline
-from hybridtrav.pipeline.runner import run_frames
-
-BINS = 10
+TRAIN_SEEDS = (101, 102, 103, 104)
+HELDOUT_SEEDS = (131, 137, 139, 149)
+SHIFT_SEEDS = (131, 137, 139, 149)
+DETAIL = Path(__file__).resolve().parent / "results" / "risk_calibration_detail.json"
 
 
-def reliability(probability: np.ndarray, safe: np.ndarray) -> dict:
-    edges = np.linspace(0.0, 1.0, BINS + 1)
-    index = np.clip(np.digitize(probability, edges) - 1, 0, BINS - 1)
-    rows, ece = [], 0.0
-    for b in range(BINS):
-        inside = index == b
-        n = int(inside.sum())
-        if not n:
+def score_run(grid, evidence, pose, config, on_grid, truth, camera_seen) -> dict:
+    from hybridtrav.evaluation import risk_scores as S
+
+    return {"traversable_probability": S.traversable_calibration(grid, on_grid),
+            "semantic_confidence": S.semantic_calibration(grid, on_grid),
+            "fused_cost": S.lethal_scores(grid, on_grid, "fused_cost", camera_seen),
+            "risk_cost": S.lethal_scores(grid, on_grid, "risk_cost", camera_seen),
+            "lidar_only": S.lidar_only_free(grid, evidence),
+            "plan": S.plan_both(grid, pose, on_grid, truth, config)}
+
+
+def evaluate_seed(seed: int, frames: int, runs: list[tuple[str, str]], split: str) -> list[dict]:
+    """``runs``: (appearance, segmenter) pairs; the oracle on the default drive always runs first
+    (camera visibility)."""
+    from hybridtrav.evaluation.calibration import drive_for, run_risk_drive
+    from hybridtrav.evaluation.worlds import truth_of_world, truth_on_grid
+
+    truth = truth_of_world(seed)
+    rows, camera_seen, on_grid = [], None, None
+    for appearance, segmenter in [("default", "oracle")] + [r for r in runs if r != ("default", "oracle")]:
+        started = time.perf_counter()
+        raw = segmenter == "torchscript_raw"  # the network's softmax as it is, without its measured confusion
+        grid, evidence, pose, config = run_risk_drive(drive_for(seed, frames, appearance),
+                                                      "torchscript" if raw else segmenter, confusion=not raw)
+        if camera_seen is None:
+            camera_seen = np.isfinite(np.array(grid["semantic_cost"]))
+            on_grid = truth_on_grid(truth, grid)
+        if (appearance, segmenter) not in runs:
             continue
-        mean_p, frequency = float(probability[inside].mean()), float(safe[inside].mean())
-        ece += n / len(probability) * abs(mean_p - frequency)
-        rows.append({"bin": [float(edges[b]), float(edges[b + 1])], "cells": n, "mean_probability": mean_p,
-                     "observed_traversable": frequency})
-    return {"ece": ece, "cells": int(len(probability)), "bins": rows}
-
-
-def score_world(seed: int, segmenter: str, frames: int, work: Path) -> dict:
-    from hybridtrav.sim import SimConfig, simulate_sequence
-
-    folder = work / f"seed{seed}"
-    simulate_sequence(folder, SimConfig(seed=seed, frames=frames))
-    config = load_pipeline_config(overrides={"segmentation": {"kind": segmenter}, "fusion": {"mode": "risk"}},
-                                  use_environment=False)
-    grid = run_frames(Rellis3DSequence(folder), Pipeline(config)).last.grid
-    truth = GroundTruth.load(folder / "ground_truth.npz")
-    x, y = cell_centres(grid)
-    probability = np.array(grid[TRAVERSABLE_PROBABILITY])
-    seen = np.isfinite(np.array(grid[ELEVATION])) & np.isfinite(probability)
-    safe = ~truth.sample(truth.lethal, x, y)
-    result = {"seed": seed, "segmenter": segmenter, "frames": frames,
-              "reliability": reliability(probability[seen], safe[seen].astype(float))}
-    for layer in (FUSED_COST, RISK_COST):
-        score = score_lethal(grid, truth, layer=layer, observed_layers=(ELEVATION,))
-        result[layer] = {"lethal_recall": score.coverage, "false_lethal": score.false_lethal,
-                         "obstacle_cells": score.obstacle_cells, "free_cells": score.free_cells}
-    return result
+        row = {"seed": seed, "split": split, "appearance": appearance, "segmenter": segmenter, "frames": frames}
+        row.update(score_run(grid, evidence, pose, config, on_grid, truth, camera_seen))
+        row["seconds"] = time.perf_counter() - started
+        rows.append(row)
+        t, r, f = row["traversable_probability"], row["risk_cost"]["lidar"], row["fused_cost"]["lidar"]
+        print(f"seed {seed} {split} {appearance} {segmenter}: ECE {t['ece']:.4f} ({t['cells']} cells); semantic ECE "
+              f"{row['semantic_confidence']['ece']:.4f}; LIDAR recall eq5 {f['recall']:.3f} risk {r['recall']:.3f}, "
+              f"false lethal eq5 {f['false_lethal']:.4f} risk {r['false_lethal']:.4f}", flush=True)
+    return rows
 
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--seeds", type=int, nargs="+", default=[101, 102, 103])
-    parser.add_argument("--segmenter", default="torchscript", choices=["torchscript", "oracle", "none"])
+    parser.add_argument("--train", type=int, nargs="*", default=list(TRAIN_SEEDS))
+    parser.add_argument("--heldout", type=int, nargs="*", default=list(HELDOUT_SEEDS))
+    parser.add_argument("--shift", type=int, nargs="*", default=list(SHIFT_SEEDS))
     parser.add_argument("--frames", type=int, default=40)
-    parser.add_argument("--out", type=Path, default=Path(__file__).parent / "results" / "risk_calibration.json")
+    parser.add_argument("--out", type=Path, default=DETAIL)
     args = parser.parse_args()
-    results = []
-    with tempfile.TemporaryDirectory() as work:
-        for seed in args.seeds:
-            results.append(score_world(seed, args.segmenter, args.frames, Path(work)))
-            r = results[-1]
-            print(f"seed {seed}: ECE {r['reliability']['ece']:.4f} over {r['reliability']['cells']} cells; "
-                  f"eq5 recall {r[FUSED_COST]['lethal_recall']:.3f} false {r[FUSED_COST]['false_lethal']:.3f}; "
-                  f"risk recall {r[RISK_COST]['lethal_recall']:.3f} false {r[RISK_COST]['false_lethal']:.3f}", flush=True)
-    previous = json.loads(args.out.read_text()) if args.out.is_file() else {}
-    previous[args.segmenter] = results
-    args.out.write_text(json.dumps(previous, indent=1) + "\n")
+    rows = []
+    for seed in dict.fromkeys(args.train + args.heldout + args.shift):
+        split = "train" if seed in args.train else "heldout"
+        runs = [("default", "oracle"), ("default", "torchscript")] if seed in args.train + args.heldout else []
+        runs += [("shift", "torchscript")] if seed in args.shift else []
+        if seed in args.shift:  # eq. 5 and risk without the confusion, beside: default and shifted
+            runs += [("default", "torchscript_raw"), ("shift", "torchscript_raw")]
+        rows += evaluate_seed(seed, args.frames, runs, split)
+    args.out.write_text(json.dumps({"frames": args.frames, "rows": rows}, indent=1) + "\n")
 
 
 if __name__ == "__main__":

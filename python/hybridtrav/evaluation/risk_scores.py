@@ -70,8 +70,10 @@ def lidar_only_free(grid, evidence) -> dict:
             total += np.nan_to_num(_layer(evidence, name), nan=0.0)
     risk = _layer(grid, "risk_cost")
     only = np.isfinite(_layer(grid, "elevation")) & np.isfinite(risk) & (total <= 0)
+    histogram, _ = np.histogram(np.clip(risk[only], 0.0, 1.0), bins=20, range=(0.0, 1.0))
     return {"cells": int(only.sum()), "free": int((only & (risk <= 0)).sum()),
-            "min_risk_cost": float(risk[only].min()) if only.any() else float("nan")}
+            "min_risk_cost": float(risk[only].min()) if only.any() else float("nan"),
+            "risk_cost_histogram": histogram.tolist()}
 
 
 def plan_both(grid, pose, on_grid: dict, truth, config) -> dict:
