@@ -21,7 +21,8 @@ band held two thirds of the cells with P < 0.1, most of the calibration error; d
 * ``geometric_lethal_probability`` = 1 - (1 - P_slope)(1 - P_step); the core's roughness exceedance
   stays in its layer (and in ``geometric_safe_cost``, the non-lethal cost) but is not a lethal event.
   Unknown as the core: NaN when a term is unknown unless the known one is >= 0.5 (for the step:
-  its exceedance before g).
+  its exceedance before g); such a cell keeps the core's value, and a cell the core does not know
+  stays unknown: the known cells are t_g's.
 
 **Whose step?** The map's surface includes what stands on the ground, the definition's step is the
 ground's: a cell beside a tree trunk, or under a bush, has a wheel-window range far over h_crit and
@@ -153,6 +154,11 @@ def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0,
     with np.errstate(invalid="ignore"):
         decided = (p_slope >= 0.5) | (p_step >= 0.5 * step_ground_share)
     p_lethal = np.where((np.isfinite(p_slope) & np.isfinite(p_step)) | decided, p_lethal, np.nan)
+    # Which cells are known stays the core's (as t_g's, so eq. 5 and risk know the same cells): where this
+    # definition's terms are unknown (slope at the map's sparse edge) the core's value stays
+    if "geometric_lethal_probability" in grid:
+        core = np.array(grid["geometric_lethal_probability"], dtype=np.float64)
+        p_lethal = np.where(np.isnan(core), np.nan, np.where(np.isnan(p_lethal), core, p_lethal))
     for name, values in (("step_exceed_probability", p_step), ("slope_exceed_probability", p_slope),
                          ("geometric_lethal_probability", p_lethal)):
         if name not in grid:
