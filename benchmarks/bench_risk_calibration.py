@@ -57,8 +57,8 @@ def run(ctx) -> list[dict]:
     shifted = [r for r in rows if r["appearance"] == "shift"]
     for segmenter in ("torchscript", "torchscript_raw"):
         chosen = [r for r in shifted if r["segmenter"] == segmenter]
-        label = "ERFNet" + (" (softmax as is)" if segmenter == "torchscript_raw" else " (measured confusion)")
-        for layer, mode in (("risk_cost", "risk"), ("fused_cost", "eq. 5")):
+        label = "ERFNet" + (" (softmax as is)" if segmenter == "torchscript_raw" else "")
+        for layer, mode in (("risk_cost", "risk"), ("fused_cost", "eq. 5"))[: 2 if segmenter == "torchscript" else 1]:
             _, recall = _worst(chosen, "", lambda r: r[layer]["lidar_camera"]["recall"], better="high")
             _, false = _worst(chosen, "", lambda r: r[layer]["lidar_camera"]["false_lethal"])
             target = " (target >= 0.95 / <= 0.05)" if mode == "risk" else ""

@@ -188,54 +188,59 @@ class RiskFusion:
 
             lethal_probability(grid_map, self.geometry, self.sigma_factor)
         evidence = grid_map if evidence is None else evidence
-        added = self._confused_counts(grid_map, evidence) if self.confusion is not None else []
-        evidence = grid_map if added else evidence
-        try:
-            return self._compute_priors(grid_map, evidence)
-        finally:
-            for name in added:
-                grid_map.remove_layer(name)
-
-    def _confused_counts(self, grid_map: Any, evidence: Any) -> list[str]:
-        """Write the counts c M into count layers of ``grid_map`` (removed after the computation)."""
-        names = [f"semantic_count_{i}" for i in self.class_ids]
-        counts = np.stack([np.nan_to_num(np.array(evidence[n], dtype=np.float64), nan=0.0) if n in evidence
-                           else np.zeros(grid_map.shape) for n in names], axis=-1)
-        mapped = counts @ self.confusion
-        added = []
-        for k, name in enumerate(names):
-            if name in grid_map:
-                raise ValueError(f"the map already has a layer {name!r}; pass the class counts as evidence")
-            grid_map.add_layer(name)
-            grid_map[name] = mapped[..., k].astype(np.float32)
-            added.append(name)
-        return added
-
-    def _compute_priors(self, grid_map: Any, evidence: Any) -> Any:
-        self._compute(grid_map, evidence, self.prior)
-        if self.slope_prior is None or "slope" not in grid_map:
+        by_slope = self.slope_prior is not None and "slope" in grid_map
+        if self.confusion is None and not by_slope:
+            self._compute(grid_map, evidence, self.prior, self.prior_strength)
             return grid_map
-        # A prior per slope bin (water is level): the core takes one prior, so each bin's is run over
-        # the map and its cells kept; cells of unknown slope keep the pooled prior's values above.
-        edges, table = self.slope_prior
-        slope = np.array(grid_map["slope"])
-        known = np.isfinite(slope)
-        bins = np.digitize(np.where(known, slope, 0.0), edges)
-        pooled = {name: np.array(grid_map[name]) for name in RISK_OUTPUT_LAYERS}
-        for b, prior in enumerate(table):
-            cells = known & (bins == b)
-            if not cells.any():
-                continue
-            self._compute(grid_map, evidence, prior)
+        return self._compute_with_counts(grid_map, evidence, by_slope)
+
+    def _compute_with_counts(self, grid_map: Any, evidence: Any, by_slope: bool) -> Any:
+        """The confusion and the per-cell (slope) prior in one core call: counts c M + s0 pi(cell) are
+        written into temporary count layers of ``grid_map`` and the core's own prior gets a negligible
+        weight (1e-9), so p = (c M + s0 pi(cell)) / (sum c + s0) (M keeps row sums: sum c M = sum c).
+        A cell with no class evidence and unknown geometry is set back to NaN (the core would read the
+        pseudo-counts as evidence). Count layers of ``grid_map`` itself are put back as they were."""
+        names = [f"semantic_count_{i}" for i in self.class_ids]
+        own = {n: np.array(grid_map[n]) for n in names if n in grid_map}  # put back afterwards
+        counts = np.stack([np.nan_to_num(np.array(evidence[n], dtype=np.float32), nan=0.0) if n in evidence
+                           else np.zeros(grid_map.shape, np.float32) for n in names])  # (K, rows, cols)
+        seen = counts.sum(axis=0) > 0
+        if self.confusion is not None:  # c'_k = sum_j c_j M[j, k], on the (few) cells with counts
+            counts[:, seen] = self.confusion.T.astype(np.float32) @ counts[:, seen]
+        s0 = np.float32(self.prior_strength)
+        if by_slope:
+            edges, table = self.slope_prior
+            slope = np.array(grid_map["slope"])
+            bins = np.where(np.isfinite(slope), np.digitize(np.nan_to_num(slope), edges), len(table))
+            priors = np.vstack([table, self.prior[None, :]]).astype(np.float32) * s0  # last row: slope unknown
+            for k in range(len(names)):
+                counts[k] += priors[:, k][bins]
+        else:
+            counts += (s0 * self.prior.astype(np.float32))[:, None, None]
+        for k, name in enumerate(names):
+            if name not in grid_map:
+                grid_map.add_layer(name)
+            grid_map[name] = counts[k]
+        try:
+            self._compute(grid_map, grid_map, self.prior, 1e-9)
+        finally:
+            for name in names:
+                if name in own:
+                    grid_map[name] = own[name]
+                else:
+                    grid_map.remove_layer(name)
+        p_geo, safe = np.array(grid_map["geometric_lethal_probability"]), np.array(grid_map["geometric_safe_cost"])
+        unknown = ~seen & ~(np.isfinite(p_geo) & ((p_geo == 1.0) | np.isfinite(safe)))
+        if unknown.any():
             for name in RISK_OUTPUT_LAYERS:
-                pooled[name][cells] = np.array(grid_map[name])[cells]
-        for name, values in pooled.items():
-            grid_map[name] = values
+                values = np.array(grid_map[name])
+                values[unknown] = np.nan
+                grid_map[name] = values
         return grid_map
 
-    def _compute(self, grid_map: Any, evidence: Any, prior: np.ndarray) -> None:
+    def _compute(self, grid_map: Any, evidence: Any, prior: np.ndarray, prior_strength: float) -> None:
         from hybridtrav import _core
 
         _core.compute_risk(grid_map, evidence, self.class_ids, self.class_costs, prior.tolist(),
-                           prior_strength=self.prior_strength, cvar_alpha=self.cvar_alpha,
+                           prior_strength=prior_strength, cvar_alpha=self.cvar_alpha,
                            semantic_weight=self.semantic_weight, lethal=self.lethal)

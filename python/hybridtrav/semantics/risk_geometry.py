@@ -46,6 +46,16 @@ STEP_GROUND_SHARE = 0.52
 __all__ = ["STEP_GROUND_SHARE", "exceed_probability", "lethal_probability", "wheel_window_range", "gentler_gradient"]
 
 
+def _erfc(x: np.ndarray) -> np.ndarray:
+    """erfc elementwise (Abramowitz & Stegun 7.1.26, absolute error < 1.5e-7: far below what the
+    Gaussian model can claim), vectorised; erfc(-x) = 2 - erfc(x)."""
+    a = np.abs(x)
+    t = 1.0 / (1.0 + 0.3275911 * a)
+    poly = t * (0.254829592 + t * (-0.284496736 + t * (1.421413741 + t * (-1.453152027 + t * 1.061405429))))
+    tail = poly * np.exp(-a * a)
+    return np.where(x >= 0, tail, 2.0 - tail)
+
+
 def exceed_probability(mean: np.ndarray, sd: np.ndarray, limit: float) -> np.ndarray:
     """P(x > limit) for x ~ N(mean, sd^2), elementwise; sd <= 0 or NaN: the hard threshold; NaN mean: NaN."""
     mean = np.asarray(mean, dtype=np.float64)
@@ -53,10 +63,11 @@ def exceed_probability(mean: np.ndarray, sd: np.ndarray, limit: float) -> np.nda
     out = np.where(mean > limit, 1.0, 0.0)
     with np.errstate(invalid="ignore", divide="ignore"):
         z = (limit - mean) / sd
-        soft = np.isfinite(z) & (sd > 0) & (np.abs(z) < 8.0)
-        out = np.where((sd > 0) & np.isfinite(z), np.where(z > 0, 0.0, 1.0), out)
+        spread = (sd > 0) & np.isfinite(z)
+        out = np.where(spread, np.where(z > 0, 0.0, 1.0), out)
+        soft = spread & (np.abs(z) < 8.0)
     if soft.any():
-        out[soft] = 0.5 * np.vectorize(math.erfc, otypes=[float])(z[soft] / math.sqrt(2.0))
+        out[soft] = 0.5 * _erfc(z[soft] / math.sqrt(2.0))
     out[np.isnan(mean)] = np.nan
     return out
 
@@ -66,16 +77,16 @@ def _window(values: np.ndarray, half: int, largest: bool) -> np.ndarray:
     import cv2
 
     fill = -np.inf if largest else np.inf
-    a = np.where(np.isnan(values), fill, values).astype(np.float32)
+    a = np.where(np.isnan(values), np.float32(fill), values).astype(np.float32, copy=False)
     kernel = np.ones((2 * half + 1, 2 * half + 1), np.uint8)
     op = cv2.dilate if largest else cv2.erode
-    return op(a, kernel, borderType=cv2.BORDER_CONSTANT, borderValue=fill).astype(np.float64)
+    return op(a, kernel, borderType=cv2.BORDER_CONSTANT, borderValue=fill)
 
 
 def wheel_window_range(values: np.ndarray, half: int) -> np.ndarray:
     """max - min of ``values`` over the (2 half + 1)^2 window of each cell (NaN cells ignored; NaN where
     the cell itself is NaN)."""
-    values = np.asarray(values, dtype=np.float64)
+    values = np.asarray(values, dtype=np.float32)
     out = _window(values, half, True) - _window(values, half, False)
     out[~np.isfinite(values)] = np.nan
     return out
@@ -134,12 +145,12 @@ def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0,
             raise KeyError(f"the geometric lethal probability needs the layer {name!r}; run compute() and "
                            f"compute_uncertainty() first")
     res = float(grid.resolution)
-    z = np.array(grid["elevation"], dtype=np.float64)
-    v = np.clip(np.nan_to_num(np.array(grid["variance"], dtype=np.float64), nan=0.0), 0.0, None)
+    z = np.array(grid["elevation"], dtype=np.float32)
+    v = np.clip(np.nan_to_num(np.array(grid["variance"], dtype=np.float32), nan=0.0), 0.0, None)
     first = window_half_width(float(geometry.step_first_radius), res)
     step = wheel_window_range(z, first)
-    spread = (_window(np.array(grid["upper_bound"], dtype=np.float64), first, True)
-              - _window(np.array(grid["lower_bound"], dtype=np.float64), first, False)) - step
+    spread = (_window(np.array(grid["upper_bound"], dtype=np.float32), first, True)
+              - _window(np.array(grid["lower_bound"], dtype=np.float32), first, False)) - step
     sd_step = np.where(np.isfinite(spread), np.clip(spread, 0.0, None) / (sigma_factor * math.sqrt(2.0)),
                        np.sqrt(2.0 * v))
     p_step = step_ground_share * exceed_probability(step, sd_step, float(geometry.critical_step))
