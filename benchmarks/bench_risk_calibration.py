@@ -24,7 +24,7 @@ def _module(name: str):
     return module
 
 
-def _worst(rows, key, pick, better="low"):
+def _worst(rows, pick, better="low"):
     values = [pick(r) for r in rows]
     values = [v for v in values if v == v]
     if not values:
@@ -47,11 +47,11 @@ def run(ctx) -> list[dict]:
     for segmenter, name in (("oracle", "oracle"), ("torchscript", "shipped ERFNet")):
         for split in ("train", "heldout"):
             chosen = [r for r in rows if r["segmenter"] == segmenter and r["split"] == split and r["appearance"] == "default"]
-            mean, worst = _worst(chosen, "ece", lambda r: r["traversable_probability"]["ece"])
+            mean, worst = _worst(chosen, lambda r: r["traversable_probability"]["ece"])
             out.append({"figure": f"ECE of traversable_probability, {name}, {split} seeds ({len(chosen)}), every LIDAR cell",
                         "value": worst, "unit": "", "target": "<= 0.05 (held-out)" if split == "heldout" else "",
                         "note": f"worst of {[r['seed'] for r in chosen]}; mean {mean:.4f}"})
-            mean, worst = _worst(chosen, "ece", lambda r: r["semantic_confidence"]["ece"])
+            mean, worst = _worst(chosen, lambda r: r["semantic_confidence"]["ece"])
             out.append({"figure": f"ECE of semantic_confidence, {name}, {split} seeds", "value": worst, "unit": "",
                         "note": f"worst; mean {mean:.4f}; cells with class evidence"})
     shifted = [r for r in rows if r["appearance"] == "shift"]
@@ -59,8 +59,8 @@ def run(ctx) -> list[dict]:
         chosen = [r for r in shifted if r["segmenter"] == segmenter]
         label = "ERFNet" + (" (softmax as is)" if segmenter == "torchscript_raw" else "")
         for layer, mode in (("risk_cost", "risk"), ("fused_cost", "eq. 5"))[: 2 if segmenter == "torchscript" else 1]:
-            _, recall = _worst(chosen, "", lambda r: r[layer]["lidar_camera"]["recall"], better="high")
-            _, false = _worst(chosen, "", lambda r: r[layer]["lidar_camera"]["false_lethal"])
+            _, recall = _worst(chosen, lambda r: r[layer]["lidar_camera"]["recall"], better="high")
+            _, false = _worst(chosen, lambda r: r[layer]["lidar_camera"]["false_lethal"])
             target = " (target >= 0.95 / <= 0.05)" if mode == "risk" else ""
             out.append({"figure": f"appearance shift, {label}, {mode}: worst recall, LIDAR+camera cells", "value": recall,
                         "unit": "", "target": ">= 0.95" if mode == "risk" else "", "note": f"seeds {[r['seed'] for r in chosen]}{target}"})

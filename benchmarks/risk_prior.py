@@ -14,7 +14,6 @@ Bins (degrees): [0, 1), [1, 3), [3, 10), [10, 90]. About 5 s a world.
 from __future__ import annotations
 
 import argparse
-import math
 from pathlib import Path
 
 import cv2
