@@ -16,3 +16,12 @@ target_link_libraries(hybridtrav_core
   PRIVATE ${PCL_LIBRARIES} opencv_core opencv_imgproc)
 target_include_directories(hybridtrav_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 hybridtrav_set_warnings(hybridtrav_core)
+
+# The risk layers' per-row loops select with floating-point comparisons; under -ftrapping-math (the
+# default) GCC will not if-convert such selects and leaves the loops scalar. Nothing here reads the
+# floating-point exception flags, so the results are the same; the loops then vectorise.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(
+    src/geometric_uncertainty.cpp src/uncertainty_windows.cpp src/risk_prior_cells.cpp src/risk_fusion.cpp
+    PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+endif()

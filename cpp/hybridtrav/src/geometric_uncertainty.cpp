@@ -5,9 +5,11 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
+#include "hybridtrav/gaussian_tail.hpp"
 #include "hybridtrav/plane_fit.hpp"
-#include "hybridtrav/sliding_extrema.hpp"
+#include "hybridtrav/uncertainty_windows.hpp"
 
 namespace hybridtrav {
 namespace {
@@ -27,14 +29,81 @@ LayerMatrix& output(GridMap& map, const char* name) {
     return map.layer(name);
 }
 
-// P(x > limit) for x ~ N(mean, var) without a square root or erfc for values more than 8 sd from the
-// limit (most cells of a map): the hot-loop form of exceed_probability.
+// P(x > limit) for x ~ N(mean, var) without a square root or a tail evaluation for values more than
+// 8 sd from the limit: the hot-loop form of exceed_probability, with the tabulated tail
+// (gaussian_tail.hpp, within 4e-8 of erfc) instead of std::erfc.
 inline float exceed_from_variance(float mean, float var, float limit) {
     if (std::isnan(mean)) return kNaN;
     const float d = limit - mean;
     if (!(var > 0.0f) || !std::isfinite(var)) return d < 0.0f ? 1.0f : 0.0f;
     if (d * d > 64.0f * var) return d > 0.0f ? 0.0f : 1.0f;
-    return 0.5f * std::erfc(d / std::sqrt(var) * 0.70710678f);
+    return gaussian_upper_tail(d / std::sqrt(var));
+}
+
+// The robot's limits and the spreads' scale factors, passed by value so that the row loops keep
+// them in registers (through references every store could alias them, as far as the compiler knows).
+struct Limits {
+    float inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3;
+};
+
+// The three exceedances of one row (scalar: a tail evaluation, or a tan where a slope is near its limit).
+void exceedance_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
+                    const float* __restrict step, const UncertaintyWindowRow& windows, float* __restrict p_slope,
+                    float* __restrict p_rough, float* __restrict p_step) {
+    for (int c = 0; c < cols; ++c) {
+        const float s = slope[c], r = roughness[c], h = step[c];
+        const float v = std::max(windows.var_max[c], 0.0f);
+        // Slope: tan(s_crit) - tan(s) >= s_crit - s, so a slope more than 8 sd (of the gradient) below
+        // its limit in angle is also below it in gradient: no tan needed for most cells.
+        const float var_g = v * l.inv_sxx;
+        const float ds = l.s_crit - s;
+        p_slope[c] = (ds > 0.0f && ds * ds > 64.0f * var_g) ? 0.0f : exceed_from_variance(std::tan(s), var_g, l.tan_crit);
+        p_rough[c] = exceed_from_variance(r, (r * r + v) * l.inv_dof2, l.r_crit);
+        const float spread = windows.step_upper[c] - windows.step_raw[c];
+        const float var_h = std::isfinite(spread) ? spread * spread * l.step_scale2 : 2.0f * v;
+        p_step[c] = exceed_from_variance(h, spread < 0.0f ? 0.0f : var_h, l.h_crit);
+    }
+}
+
+// P_lethal and the safe cost of one row. Branch-free, every operation unconditional and at most two
+// selects per loop (GCC leaves loops with more scalar), so that the loops vectorise; the float
+// operations are those of one cell at a time, in the same order. `scratch` holds 2 cols floats.
+void combine_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
+                 const float* __restrict step, const float* __restrict p_slope, const float* __restrict p_rough,
+                 const float* __restrict p_step, float* __restrict p_lethal, float* __restrict safe,
+                 float* __restrict scratch) {
+    float* __restrict partial = scratch;  // (1 - P_s)(1 - P_r), then P_lethal
+    float* __restrict cost = scratch + cols;
+    for (int c = 0; c < cols; ++c) {  // an unknown term adds nothing to P_lethal...
+        const float ks = p_slope[c] == p_slope[c] ? p_slope[c] : 0.0f, kr = p_rough[c] == p_rough[c] ? p_rough[c] : 0.0f;
+        partial[c] = (1.0f - ks) * (1.0f - kr);
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float kh = p_step[c] == p_step[c] ? p_step[c] : 0.0f;
+        partial[c] = 1.0f - partial[c] * (1.0f - kh);
+    }
+    for (int c = 0; c < cols; ++c) {  // ... and its full weight to the safe cost
+        const float s = slope[c], r = roughness[c];
+        const float qs = std::min(s / l.s_crit, 1.0f), qr = std::min(r / l.r_crit, 1.0f);
+        cost[c] = l.w1 * (s == s ? qs : 1.0f) + l.w2 * (r == r ? qr : 1.0f);
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float h = step[c];
+        const float qh = std::min(h / l.h_crit, 1.0f);
+        cost[c] = cost[c] + l.w3 * (h == h ? qh : 1.0f);
+    }
+    for (int c = 0; c < cols; ++c) {
+        // As t_g: a known property at or past its limit decides although others are unknown.
+        const float ps = p_slope[c], pr = p_rough[c], ph = p_step[c];
+        // (int, not bool: GCC vectorises the select of an int mask, not that of a bool)
+        const int all_known = (ps == ps) & (pr == pr) & (ph == ph);
+        const int decided = (ps >= 0.5f) | (pr >= 0.5f) | (ph >= 0.5f);  // false for NaN
+        p_lethal[c] = (all_known | decided) ? partial[c] : kNaN;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const int known = p_lethal[c] == p_lethal[c];  // P_lethal is never NaN where it is known
+        safe[c] = known ? cost[c] : kNaN;
+    }
 }
 
 }  // namespace
@@ -74,19 +143,6 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     const LayerMatrix& lower = input(map, "lower_bound");
     const LayerMatrix& upper = input(map, "upper_bound");
 
-    LayerMatrix var_max(map.rows(), map.cols()), up(map.rows(), map.cols()), low(map.rows(), map.cols());
-    sliding_max(variance, fit_half, var_max);
-    sliding_max(upper, first_half, up);
-    sliding_min(lower, first_half, low);
-    up -= low;  // the step's first window over the bounds: max(upper) - min(lower)
-    LayerMatrix step_upper(map.rows(), map.cols());
-    sliding_max(up, second_half, step_upper);
-    // The same windows over the elevation itself (the step before its n_crit correction): the spread
-    // is upper - this, so that the correction, which lowers the step, does not read as uncertainty.
-    sliding_range(input(map, "elevation"), first_half, low);
-    LayerMatrix step_raw(map.rows(), map.cols());
-    sliding_max(low, second_half, step_raw);
-
     const double side = 2.0 * fit_half + 1.0;
     const double sxx = res * res * side * fit_half * (fit_half + 1.0) * side / 3.0;
     const float inv_sxx = static_cast<float>(1.0 / sxx);
@@ -103,36 +159,22 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     LayerMatrix& p_step = output(map, kStepExceedProbability);
     LayerMatrix& p_lethal = output(map, kGeometricLethalProbability);
     LayerMatrix& safe = output(map, kGeometricSafeCost);
-    const Eigen::Index cells = slope.size();
-    for (Eigen::Index i = 0; i < cells; ++i) {
-        const float s = slope.data()[i], r = roughness.data()[i], h = step.data()[i];
-        const float v = std::max(var_max.data()[i], 0.0f);
-        // Slope: tan(s_crit) - tan(s) >= s_crit - s, so a slope more than 8 sd (of the gradient) below
-        // its limit in angle is also below it in gradient: no tan needed for most cells.
-        const float var_g = v * inv_sxx;
-        const float ds = s_crit - s;
-        const float ps = (ds > 0.0f && ds * ds > 64.0f * var_g) ? 0.0f : exceed_from_variance(std::tan(s), var_g, tan_crit);
-        const float pr = exceed_from_variance(r, (r * r + v) * inv_dof2, r_crit);
-        const float spread = step_upper.data()[i] - step_raw.data()[i];
-        const float var_h = std::isfinite(spread) ? spread * spread * step_scale2 : 2.0f * v;
-        const float ph = exceed_from_variance(h, spread < 0.0f ? 0.0f : var_h, h_crit);
-        p_slope.data()[i] = ps;
-        p_rough.data()[i] = pr;
-        p_step.data()[i] = ph;
-        const bool all_known = !std::isnan(ps) && !std::isnan(pr) && !std::isnan(ph);
-        // As t_g: a known property at or past its limit decides although others are unknown; the
-        // unknown terms then add nothing to P_lethal and their full weight to the safe cost.
-        const bool decided = (ps >= 0.5f) || (pr >= 0.5f) || (ph >= 0.5f);  // false for NaN
-        if (!all_known && !decided) {
-            p_lethal.data()[i] = kNaN;
-            safe.data()[i] = kNaN;
-            continue;
-        }
-        const auto keep = [](float p) { return std::isnan(p) ? 0.0f : p; };
-        p_lethal.data()[i] = 1.0f - (1.0f - keep(ps)) * (1.0f - keep(pr)) * (1.0f - keep(ph));
-        const auto term = [](float value, float limit) { return std::isnan(value) ? 1.0f : std::min(value / limit, 1.0f); };
-        safe.data()[i] = w1 * term(s, s_crit) + w2 * term(r, r_crit) + w3 * term(h, h_crit);
-    }
+    // One streaming sweep gives the three window maxima row by row (uncertainty_windows.hpp: the
+    // step's windows over the bounds and, for the spread, over the elevation itself, i.e. the step
+    // before its n_crit correction, so that the correction, which lowers the step, is not read as
+    // uncertainty).
+    const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3};
+    const int cols = static_cast<int>(slope.cols());
+    std::vector<float> scratch(2 * static_cast<std::size_t>(cols));
+    const auto cell_row = [&](const UncertaintyWindowRow& windows) {
+        const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
+        const float *s = slope.data() + offset, *r = roughness.data() + offset, *h = step.data() + offset;
+        float *ps = p_slope.data() + offset, *pr = p_rough.data() + offset, *ph = p_step.data() + offset;
+        exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph);
+        combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
+    };
+    sweep_uncertainty_windows(variance, lower, upper, input(map, "elevation"), {fit_half, first_half, second_half},
+                              cell_row);
 }
 
 }  // namespace hybridtrav

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hybridtrav/class_counts.hpp"
+#include "risk_prior_cells.hpp"
 
 namespace hybridtrav {
 namespace {
@@ -35,6 +36,32 @@ const float* read(const GridMap& map, const char* name, const char* which) {
     require(map.has_layer(name), std::string("risk fusion needs the layer '") + name + "' in the " + which +
                                      " (compute the geometric uncertainty first)");
     return map.raw_data(name);
+}
+
+// The two maps address every cell at the same storage offset (same circular-buffer start).
+bool same_storage_order(const GridMap& map, const GridMap& evidence) {
+    return map.storage_offset({0, 0}) == evidence.storage_offset({0, 0}) &&
+           (map.rows() < 2 || map.storage_offset({1, 0}) == evidence.storage_offset({1, 0})) &&
+           (map.cols() < 2 || map.storage_offset({0, 1}) == evidence.storage_offset({0, 1}));
+}
+
+// Mass and cost-weighted mass of the non-lethal classes under q: 1 - lethal and mean - lethal when
+// every lethal class costs exactly 1, summed explicitly when lethal classes may cost less.
+struct SafeSums {
+    float mass, cost_sum;
+};
+
+SafeSums safe_sums(const std::vector<float>& q, const std::vector<float>& cost, const std::vector<std::size_t>& safe_order,
+                   float lethal_mass, float mean, bool lethal_below_one) {
+    SafeSums sums{1.0f - lethal_mass, mean - lethal_mass};
+    if (lethal_below_one) {
+        sums = {0.0f, 0.0f};
+        for (std::size_t k : safe_order) {
+            sums.mass += q[k];
+            sums.cost_sum += q[k] * cost[k];
+        }
+    }
+    return sums;
 }
 
 }  // namespace
@@ -94,18 +121,19 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
 
     // Non-lethal classes, most expensive first: the CVaR's visiting order after the lethal mass.
     std::vector<float> cost(k_count), prior(k_count);
-    std::vector<bool> lethal(k_count);
+    std::vector<unsigned char> lethal(k_count);  // not vector<bool>: read per class in the cell loop
     std::vector<std::size_t> safe_order;
     for (std::size_t k = 0; k < k_count; ++k) {
         cost[k] = static_cast<float>(config.class_costs[k]);
         prior[k] = static_cast<float>(config.prior[k]);
-        lethal[k] = config.class_costs[k] >= config.lethal;
+        lethal[k] = config.class_costs[k] >= config.lethal ? 1 : 0;
         if (!lethal[k]) safe_order.push_back(k);
     }
     std::stable_sort(safe_order.begin(), safe_order.end(), [&](std::size_t i, std::size_t j) { return cost[i] > cost[j]; });
     const auto s0 = static_cast<float>(config.prior_strength);
     const auto tail = static_cast<float>(1.0 - config.cvar_alpha);
     const auto a = static_cast<float>(config.semantic_weight);
+    const bool lethal_below_one = config.lethal < 1.0;
     std::vector<float> p(k_count);
     float prior_lethal = 0.0f, prior_mean = 0.0f, prior_second = 0.0f;  // of the prior alone (unseen cells)
     for (std::size_t k = 0; k < k_count; ++k) {
@@ -113,72 +141,101 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         prior_mean += prior[k] * cost[k];
         prior_second += prior[k] * cost[k] * cost[k];
     }
+    // What depends on the class distribution alone is the same for every cell the camera never saw
+    // (most of the map): worked out once, with the float operations the cell loop would do.
+    const float prior_std = std::sqrt(std::max(prior_second - prior_mean * prior_mean, 0.0f));
+    const SafeSums prior_safe = safe_sums(prior, cost, safe_order, prior_lethal, prior_mean, lethal_below_one);
 
+    // Cell (map storage i, evidence storage j).
+    const auto cell = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
+        float total = 0.0f;
+        if (seen_total == nullptr || seen_total[j] > 0.0f) {
+            for (std::size_t k = 0; k < k_count; ++k) {
+                const float v = counts[k] ? counts[k][j] : 0.0f;
+                p[k] = v == v ? v : 0.0f;
+                total += p[k];
+            }
+        }
+        float pg = p_geo[i], gsafe = safe[i];
+        const bool seen = total > 0.0f;
+        const bool geo_known = std::isfinite(pg) && (pg == 1.0f || std::isfinite(gsafe));
+        if (!std::isfinite(elevation[i]) || (!geo_known && !seen)) {
+            traversable[i] = expected[i] = risk[i] = sem_mean[i] = sem_std[i] = kNaN;
+            return;
+        }
+        float lethal_mass = prior_lethal, mean = prior_mean, std_dev = prior_std;
+        SafeSums sums = prior_safe;
+        const float* q = prior.data();
+        if (seen) {
+            const float norm = 1.0f / (total + s0);
+            float second = 0.0f;
+            lethal_mass = mean = 0.0f;
+            for (std::size_t k = 0; k < k_count; ++k) {
+                p[k] = (p[k] + s0 * prior[k]) * norm;
+                if (lethal[k]) lethal_mass += p[k];
+                mean += p[k] * cost[k];
+                second += p[k] * cost[k] * cost[k];
+            }
+            std_dev = std::sqrt(std::max(second - mean * mean, 0.0f));
+            sums = safe_sums(p, cost, safe_order, lethal_mass, mean, lethal_below_one);
+            q = p.data();
+        }
+        sem_mean[i] = mean;
+        sem_std[i] = std_dev;
+        float wa = a, wb = 1.0f - a;
+        if (!geo_known) {  // camera only: the class cost alone (eq. 5's use_known)
+            pg = 0.0f;
+            wa = 1.0f;
+            wb = 0.0f;
+        }
+        if (!std::isfinite(gsafe)) gsafe = 0.0f;  // only when pg == 1: no safe mass left
+        const float safe_scale = 1.0f - pg;
+        const float lethal_total = pg + safe_scale * lethal_mass;
+        float mean_cost = lethal_total;
+        float taken = std::min(lethal_total, tail);
+        float tail_cost = taken;
+        // mean of the safe atoms: a * sum q_k t_k + b * g * sum q_k over the non-lethal classes
+        mean_cost += safe_scale * (wa * sums.cost_sum + wb * gsafe * sums.mass);
+        for (std::size_t k : safe_order) {  // the tail: most expensive safe atoms first
+            if (taken >= tail) break;
+            const float t = std::min(safe_scale * q[k], tail - taken);
+            tail_cost += t * (wa * cost[k] + wb * gsafe);
+            taken += t;
+        }
+        traversable[i] = 1.0f - lethal_total;
+        expected[i] = std::min(mean_cost, 1.0f);
+        risk[i] = std::min(tail_cost / std::max(taken, 1e-12f), 1.0f);
+    };
+    if (same_storage_order(map, evidence)) {  // the usual case: linear passes over the storage
+        const auto cells = static_cast<std::ptrdiff_t>(g.rows) * g.cols;
+        if (seen_total == nullptr) {  // which cells were seen is not known: each reads its counts
+            for (std::ptrdiff_t i = 0; i < cells; ++i) cell(i, i);
+            return;
+        }
+        // Every cell as if unseen (batched, risk_prior_cells.hpp), then the seen ones again.
+        detail::PriorCellModel model;
+        model.semantic_weight = a;
+        model.tail = tail;
+        model.lethal_mass = prior_lethal;
+        model.mean = prior_mean;
+        model.std_dev = prior_std;
+        model.safe_mass = prior_safe.mass;
+        model.safe_cost_sum = prior_safe.cost_sum;
+        for (std::size_t k : safe_order) {
+            model.atom_mass.push_back(prior[k]);
+            model.atom_cost.push_back(a * cost[k]);
+        }
+        detail::prior_cells_risk(model, cells, {elevation, p_geo, safe, traversable, expected, risk, sem_mean, sem_std});
+        for (std::ptrdiff_t i = 0; i < cells; ++i) {
+            if (seen_total[i] > 0.0f) cell(i, i);
+        }
+        return;
+    }
     const Offsets om(map), oe(evidence);
     for (int r = 0; r < g.rows; ++r) {
         for (int c = 0; c < g.cols; ++c) {
-            const std::ptrdiff_t i = om.rows[static_cast<std::size_t>(r)] + om.cols[static_cast<std::size_t>(c)];
-            const std::ptrdiff_t j = oe.rows[static_cast<std::size_t>(r)] + oe.cols[static_cast<std::size_t>(c)];
-            float total = 0.0f;
-            if (seen_total == nullptr || seen_total[j] > 0.0f) {
-                for (std::size_t k = 0; k < k_count; ++k) {
-                    const float v = counts[k] ? counts[k][j] : 0.0f;
-                    p[k] = v == v ? v : 0.0f;
-                    total += p[k];
-                }
-            }
-            float pg = p_geo[i], gsafe = safe[i];
-            const bool seen = total > 0.0f;
-            bool geo_known = std::isfinite(pg) && (pg == 1.0f || std::isfinite(gsafe));
-            if (!std::isfinite(elevation[i]) || (!geo_known && !seen)) {
-                traversable[i] = expected[i] = risk[i] = sem_mean[i] = sem_std[i] = kNaN;
-                continue;
-            }
-            const float norm = 1.0f / (total + s0);
-            float lethal_mass = prior_lethal, mean = prior_mean, second = prior_second;
-            const std::vector<float>& q = seen ? p : prior;
-            if (seen) {
-                lethal_mass = mean = second = 0.0f;
-                for (std::size_t k = 0; k < k_count; ++k) {
-                    p[k] = (p[k] + s0 * prior[k]) * norm;
-                    if (lethal[k]) lethal_mass += p[k];
-                    mean += p[k] * cost[k];
-                    second += p[k] * cost[k] * cost[k];
-                }
-            }
-            sem_mean[i] = mean;
-            sem_std[i] = std::sqrt(std::max(second - mean * mean, 0.0f));
-            float wa = a, wb = 1.0f - a;
-            if (!geo_known) {  // camera only: the class cost alone (eq. 5's use_known)
-                pg = 0.0f;
-                wa = 1.0f;
-                wb = 0.0f;
-            }
-            if (!std::isfinite(gsafe)) gsafe = 0.0f;  // only when pg == 1: no safe mass left
-            const float safe_scale = 1.0f - pg;
-            const float lethal_total = pg + safe_scale * lethal_mass;
-            float mean_cost = lethal_total;
-            float taken = std::min(lethal_total, tail);
-            float tail_cost = taken;
-            // mean of the safe atoms: a * sum q_k t_k + b * g * sum q_k over the non-lethal classes
-            float safe_mass = 1.0f - lethal_mass, safe_cost_sum = mean - lethal_mass;
-            if (config.lethal < 1.0) {  // lethal classes may cost less than 1: sum the safe ones explicitly
-                safe_mass = safe_cost_sum = 0.0f;
-                for (std::size_t k : safe_order) {
-                    safe_mass += q[k];
-                    safe_cost_sum += q[k] * cost[k];
-                }
-            }
-            mean_cost += safe_scale * (wa * safe_cost_sum + wb * gsafe * safe_mass);
-            for (std::size_t k : safe_order) {  // the tail: most expensive safe atoms first
-                if (taken >= tail) break;
-                const float t = std::min(safe_scale * q[k], tail - taken);
-                tail_cost += t * (wa * cost[k] + wb * gsafe);
-                taken += t;
-            }
-            traversable[i] = 1.0f - lethal_total;
-            expected[i] = std::min(mean_cost, 1.0f);
-            risk[i] = std::min(tail_cost / std::max(taken, 1e-12f), 1.0f);
+            cell(om.rows[static_cast<std::size_t>(r)] + om.cols[static_cast<std::size_t>(c)],
+                 oe.rows[static_cast<std::size_t>(r)] + oe.cols[static_cast<std::size_t>(c)]);
         }
     }
 }

@@ -1,0 +1,46 @@
+#pragma once
+// The sliding windows of the geometric uncertainty (geometric_uncertainty.hpp), computed in one
+// streaming sweep over the rows with a few rows of scratch instead of whole-map temporaries.
+//
+// Per cell it gives exactly (bit for bit) what these sliding_extrema.hpp calls give:
+//   var_max    = sliding_max(variance, fit_half)
+//   step_upper = sliding_max(sliding_max(upper, first_half) - sliding_min(lower, first_half), second_half)
+//   step_raw   = sliding_max(sliding_range(elevation, first_half), second_half)
+// (NaN where a window holds no finite value; windows clipped at the grid edge). Why a separate
+// sweep: the six separate passes wrote five 160,000-cell temporaries per call for a 400 x 400 map
+// (memory traffic, and fresh pages for the allocator to fault in on every frame); here every input
+// row is read once and the partial results live in ring buffers of a few rows (tens of kB). Each
+// window is the plain maximum over its 2h + 1 values per axis (O(h) per cell, vectorised): the
+// windows of the geometric filters are a few cells wide (h = 1, 2, 3 at 0.1 m), where this beats
+// the O(1) van Herk scheme of sliding_extrema.cpp. max is exact, so the order of the comparisons
+// changes nothing (only the sign of a zero maximum could differ, which no caller can see: it is
+// squared or compared with 0).
+
+#include <functional>
+
+#include "hybridtrav/grid_map.hpp"
+
+namespace hybridtrav {
+
+struct UncertaintyWindowHalves {
+    int fit = 1;     ///< half-width of the plane fit window (variance maximum)
+    int first = 1;   ///< the step's max - min window
+    int second = 1;  ///< the step's correction window
+};
+
+/// One output row of the sweep: pointers to `cols` values each, valid during the call only.
+struct UncertaintyWindowRow {
+    int row = 0;
+    const float* var_max = nullptr;
+    const float* step_upper = nullptr;
+    const float* step_raw = nullptr;
+};
+
+/// Runs the sweep over matrices of equal size (storage order, as sliding_extrema.hpp) and calls
+/// `emit` once per row, in order 0, 1, ... Throws std::invalid_argument for a half-width < 0 or
+/// matrices of different sizes.
+void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& lower, const LayerMatrix& upper,
+                               const LayerMatrix& elevation, const UncertaintyWindowHalves& halves,
+                               const std::function<void(const UncertaintyWindowRow&)>& emit);
+
+}  // namespace hybridtrav

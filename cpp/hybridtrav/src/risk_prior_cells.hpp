@@ -1,0 +1,40 @@
+#pragma once
+// The risk layers of cells the camera never saw, in batches (private to risk_fusion.cpp).
+//
+// Such a cell's class distribution is the prior, the same for all of them (most of a map), so
+// only P_g and the safe geometric cost vary. Cell by cell, the CVaR walk over the classes (a loop
+// with an early exit) cost more than all the rest of the fusion; here the cells of a block walk the
+// classes together (classes outer, cells inner), an atom that the tail no longer needs adding
+// exactly 0, so that the loops vectorise. The float operations and their order are those of
+// risk_fusion.cpp's cell loop, so the results are the same bit for bit (tested).
+
+#include <cstddef>
+#include <vector>
+
+namespace hybridtrav::detail {
+
+struct PriorCellModel {
+    float semantic_weight = 0.5f;  ///< a; b = 1 - a
+    float tail = 0.1f;             ///< 1 - alpha
+    float lethal_mass = 0.0f;      ///< prior mass of the lethal classes
+    float mean = 0.0f, std_dev = 0.0f;    ///< semantic_expected_cost / semantic_cost_std of the prior
+    float safe_mass = 0.0f, safe_cost_sum = 0.0f;  ///< the non-lethal classes' mass and cost-weighted mass
+    std::vector<float> atom_mass;  ///< prior of the non-lethal classes, most expensive first
+    std::vector<float> atom_cost;  ///< a * their cost, same order
+};
+
+struct PriorCellLayers {
+    const float* elevation;
+    const float* p_geo;
+    const float* safe;
+    float* traversable;
+    float* expected;
+    float* risk;
+    float* sem_mean;
+    float* sem_std;
+};
+
+/// Writes the five risk layers of cells [0, n) of `layers` as if none had class counts.
+void prior_cells_risk(const PriorCellModel& model, std::ptrdiff_t n, const PriorCellLayers& layers);
+
+}  // namespace hybridtrav::detail

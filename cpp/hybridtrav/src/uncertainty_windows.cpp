@@ -1,0 +1,192 @@
+// The geometric uncertainty's sliding windows in one streaming sweep (see uncertainty_windows.hpp).
+//
+// Stage A reads input row q once and takes the row-wise maxima of its five fields (upper, -lower,
+// elevation, -elevation over the first window; variance over the fit window). Stage B combines the
+// first window's rows into the two step fields (max upper - min lower, max z - min z) of row t and
+// takes their row-wise maxima over the second window. The output of row s is the column maximum of
+// stage B's rows t in [s - second, s + second] and of stage A's variance rows. Unknown values are
+// -inf inside the sweep (ignored by max) and NaN at the output, as in sliding_extrema.cpp.
+#include "hybridtrav/uncertainty_windows.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace hybridtrav {
+namespace {
+
+constexpr float kLowest = -std::numeric_limits<float>::infinity();
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+// x - x is 0 exactly for finite x and NaN for inf or NaN: the branch-free isfinite of the sweep.
+inline float finite_or_lowest(float x) { return x - x == 0.0f ? x : kLowest; }
+
+// Rows of `cols` floats kept for the last `slots` row indices (row q lives in slot q mod slots).
+class RowRing {
+public:
+    RowRing(int slots, int cols) : slots_(slots), cols_(cols), data_(static_cast<std::size_t>(slots) * cols) {}
+    float* row(int q) { return data_.data() + static_cast<std::size_t>(q % slots_) * cols_; }
+
+private:
+    int slots_, cols_;
+    std::vector<float> data_;
+};
+
+// A line with `pad` sentinel (-inf) values on both sides: the row pass reads past the grid edge
+// without bounds checks, and the sentinels are never overwritten.
+class PaddedLine {
+public:
+    PaddedLine(int cols, int pad) : pad_(pad), data_(static_cast<std::size_t>(cols + 2 * pad), kLowest) {}
+    float* values() { return data_.data() + pad_; }
+    // Start of a window of half-width h (<= pad) centred on value 0.
+    const float* window_start(int h) const { return data_.data() + (pad_ - h); }
+
+private:
+    int pad_;
+    std::vector<float> data_;
+};
+
+// out[c] = max of start[c .. c + 2H]: the row-wise window maximum (clipped by the sentinels). H is
+// a compile-time constant so that the 2H comparisons of one output stay in registers and the loop
+// over c vectorises; `row_max` dispatches the common half-widths to it.
+template <int H>
+void row_max_fixed(const float* start, int cols, float* __restrict out) {
+    for (int c = 0; c < cols; ++c) {
+        float m = start[c];
+        for (int k = 1; k <= 2 * H; ++k) m = std::max(m, start[c + k]);
+        out[c] = m;
+    }
+}
+
+void row_max(const float* start, int cols, int h, float* out) {
+    switch (h) {
+        case 0: std::copy(start, start + cols, out); return;
+        case 1: row_max_fixed<1>(start, cols, out); return;
+        case 2: row_max_fixed<2>(start, cols, out); return;
+        case 3: row_max_fixed<3>(start, cols, out); return;
+        case 4: row_max_fixed<4>(start, cols, out); return;
+        default: break;
+    }
+    std::copy(start, start + cols, out);  // wider windows: one pass per shift
+    for (int k = 1; k <= 2 * h; ++k) {
+        const float* shifted = start + k;
+        for (int c = 0; c < cols; ++c) out[c] = std::max(out[c], shifted[c]);
+    }
+}
+
+// out[c] = max over N rows; N a compile-time constant for the same reason as row_max_fixed.
+template <int N>
+void rows_max_fixed(const float* const* rows, int cols, float* __restrict out) {
+    for (int c = 0; c < cols; ++c) {
+        float m = rows[0][c];
+        for (int k = 1; k < N; ++k) m = std::max(m, rows[k][c]);
+        out[c] = m;
+    }
+}
+
+// out[c] = max over the rows [center - h, center + h] (clipped to [0, rows)) of ring rows.
+void column_max(RowRing& ring, int center, int h, int rows, int cols, float* out) {
+    const int first = std::max(0, center - h), last = std::min(rows - 1, center + h);
+    const float* sources[9];
+    const int n = last - first + 1;
+    if (n <= 9) {
+        for (int q = first; q <= last; ++q) sources[q - first] = ring.row(q);
+        switch (n) {
+            case 1: std::copy(sources[0], sources[0] + cols, out); return;
+            case 2: rows_max_fixed<2>(sources, cols, out); return;
+            case 3: rows_max_fixed<3>(sources, cols, out); return;
+            case 5: rows_max_fixed<5>(sources, cols, out); return;
+            case 7: rows_max_fixed<7>(sources, cols, out); return;
+            case 9: rows_max_fixed<9>(sources, cols, out); return;
+            default: break;
+        }
+    }
+    std::copy(ring.row(first), ring.row(first) + cols, out);  // edge rows and wide windows
+    for (int q = first + 1; q <= last; ++q) {
+        const float* src = ring.row(q);
+        for (int c = 0; c < cols; ++c) out[c] = std::max(out[c], src[c]);
+    }
+}
+
+void load(const float* src, int cols, float sign, float* dst) {
+    for (int c = 0; c < cols; ++c) dst[c] = finite_or_lowest(sign * src[c]);
+}
+
+void to_nan_if_unknown(float* values, int cols) {
+    for (int c = 0; c < cols; ++c) values[c] = values[c] == kLowest ? kNaN : values[c];
+}
+
+}  // namespace
+
+void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& lower, const LayerMatrix& upper,
+                               const LayerMatrix& elevation, const UncertaintyWindowHalves& halves,
+                               const std::function<void(const UncertaintyWindowRow&)>& emit) {
+    if (halves.fit < 0 || halves.first < 0 || halves.second < 0) {
+        throw std::invalid_argument("uncertainty window half-widths must be >= 0");
+    }
+    const int rows = static_cast<int>(elevation.rows()), cols = static_cast<int>(elevation.cols());
+    for (const LayerMatrix* m : {&variance, &lower, &upper}) {
+        if (m->rows() != rows || m->cols() != cols) {
+            throw std::invalid_argument("uncertainty windows: all layers must have the same size");
+        }
+    }
+    if (rows == 0 || cols == 0) return;
+    const int hf = halves.fit, h1 = halves.first, h2 = halves.second;
+    // Stage A rows are read from min(s - hf, s + h2 - h1) up to max(s + h2 + h1, s + hf): this many slots suffice.
+    const int slots_a = 2 * (hf + h1 + h2) + 2, slots_b = 2 * h2 + 2;
+    RowRing up(slots_a, cols), neg_low(slots_a, cols), z_max(slots_a, cols), z_neg(slots_a, cols), var(slots_a, cols);
+    RowRing step_up(slots_b, cols), step_z(slots_b, cols);
+    PaddedLine line(cols, std::max(hf, h1));
+    PaddedLine up_line(cols, h2), z_line(cols, h2);
+    std::vector<float> a(static_cast<std::size_t>(cols)), b(a.size()), var_out(a.size()), up_out(a.size()), z_out(a.size());
+    const auto row_of = [cols](const LayerMatrix& m, int r) { return m.data() + static_cast<std::size_t>(r) * cols; };
+
+    int next_a = 0, next_b = 0;
+    const auto stage_a_until = [&](int q_last) {
+        for (; next_a <= std::min(q_last, rows - 1); ++next_a) {
+            const int q = next_a;
+            load(row_of(upper, q), cols, 1.0f, line.values());
+            row_max(line.window_start(h1), cols, h1, up.row(q));
+            load(row_of(lower, q), cols, -1.0f, line.values());  // max of -lower = -(min of lower)
+            row_max(line.window_start(h1), cols, h1, neg_low.row(q));
+            load(row_of(elevation, q), cols, 1.0f, line.values());
+            row_max(line.window_start(h1), cols, h1, z_max.row(q));
+            load(row_of(elevation, q), cols, -1.0f, line.values());
+            row_max(line.window_start(h1), cols, h1, z_neg.row(q));
+            load(row_of(variance, q), cols, 1.0f, line.values());
+            row_max(line.window_start(hf), cols, hf, var.row(q));
+        }
+    };
+    const auto stage_b_until = [&](int t_last) {
+        for (; next_b <= std::min(t_last, rows - 1); ++next_b) {
+            const int t = next_b;
+            stage_a_until(t + h1);
+            column_max(up, t, h1, rows, cols, a.data());
+            column_max(neg_low, t, h1, rows, cols, b.data());
+            float* up_values = up_line.values();
+            for (int c = 0; c < cols; ++c) up_values[c] = finite_or_lowest(a[c] + b[c]);  // max upper - min lower
+            column_max(z_max, t, h1, rows, cols, a.data());
+            column_max(z_neg, t, h1, rows, cols, b.data());
+            float* z_values = z_line.values();
+            for (int c = 0; c < cols; ++c) z_values[c] = finite_or_lowest(a[c] + b[c]);  // max z - min z
+            row_max(up_line.window_start(h2), cols, h2, step_up.row(t));
+            row_max(z_line.window_start(h2), cols, h2, step_z.row(t));
+        }
+    };
+    for (int s = 0; s < rows; ++s) {
+        stage_b_until(s + h2);
+        stage_a_until(s + hf);
+        column_max(var, s, hf, rows, cols, var_out.data());
+        column_max(step_up, s, h2, rows, cols, up_out.data());
+        column_max(step_z, s, h2, rows, cols, z_out.data());
+        to_nan_if_unknown(var_out.data(), cols);
+        to_nan_if_unknown(up_out.data(), cols);
+        to_nan_if_unknown(z_out.data(), cols);
+        emit(UncertaintyWindowRow{s, var_out.data(), up_out.data(), z_out.data()});
+    }
+}
+
+}  // namespace hybridtrav
