@@ -12,6 +12,7 @@
 // itself. |z| >= 8 gives 0 or 1 (Q(8) = 6e-16), as the callers' cut-off. Inline: it runs once per
 // map cell.
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cmath>
@@ -40,7 +41,8 @@ inline float gaussian_upper_tail(float z) {
     const int i = static_cast<int>(u);
     const double t = u - i;
     const detail::TailCubic& c = detail::kGaussianTailTable[static_cast<std::size_t>(i)];
-    const double tail = c.c0 + t * (c.c1 + t * (c.c2 + t * c.c3));
+    // (clamped: near z = 8 the cubic may undershoot the 1e-15 tail by its 1e-9 error)
+    const double tail = std::max(c.c0 + t * (c.c1 + t * (c.c2 + t * c.c3)), 0.0);
     return static_cast<float>(z > 0.0f ? tail : 1.0 - tail);
 }
 
