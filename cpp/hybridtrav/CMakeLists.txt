@@ -17,11 +17,13 @@ target_link_libraries(hybridtrav_core
 target_include_directories(hybridtrav_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 hybridtrav_set_warnings(hybridtrav_core)
 
-# The risk layers' per-row loops select with floating-point comparisons; under -ftrapping-math (the
-# default) GCC will not if-convert such selects and leaves the loops scalar. Nothing here reads the
-# floating-point exception flags, so the results are the same; the loops then vectorise.
+# The risk layers' per-row loops select with floating-point comparisons and take square roots; under
+# -ftrapping-math and -fmath-errno (the defaults) GCC will not if-convert such selects, nor inline a
+# square root without a branch to the errno-setting library call, and leaves the loops scalar.
+# Nothing here reads the floating-point exception flags or errno, so the results are the same; the
+# loops then vectorise.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(
     src/geometric_uncertainty.cpp src/uncertainty_windows.cpp src/risk_prior_cells.cpp src/risk_fusion.cpp
-    PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+    PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 endif()

@@ -46,22 +46,55 @@ struct Limits {
     float inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3;
 };
 
-// The three exceedances of one row (scalar: a tail evaluation, or a tan where a slope is near its limit).
+// exceed_from_variance without the tail evaluation: its value, or kNeedsTail where the tail must be
+// evaluated at `z` (the same d / sqrt(var)). Branch-free (selects of int masks), so that the row
+// loops vectorise; only the cells near a limit are left for the scalar pass.
+constexpr float kNeedsTail = -1.0f;
+constexpr float kNeedsTan = -2.0f;
+
+inline float screened_exceedance(float mean, float var, float limit, float& z) {
+    const float d = limit - mean;
+    const int hard = !(var > 0.0f) | !(var - var == 0.0f);  // sd 0 or not finite: the hard threshold
+    const int far = d * d > 64.0f * var;
+    const float hard_value = d < 0.0f ? 1.0f : 0.0f;
+    const float far_value = d > 0.0f ? 0.0f : 1.0f;
+    z = d / std::sqrt(var);
+    const float value = hard ? hard_value : (far ? far_value : kNeedsTail);
+    return mean == mean ? value : kNaN;
+}
+
+// The three exceedances of one row: screened in vectorised loops, then the tail (or a tan, for a
+// slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats.
 void exceedance_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
                     const float* __restrict step, const UncertaintyWindowRow& windows, float* __restrict p_slope,
-                    float* __restrict p_rough, float* __restrict p_step) {
+                    float* __restrict p_rough, float* __restrict p_step, float* __restrict scratch) {
+    float* __restrict var_g = scratch;
+    float* __restrict z_rough = scratch + cols;
+    float* __restrict z_step = scratch + 2 * cols;
+    const float* __restrict var_max = windows.var_max;
     for (int c = 0; c < cols; ++c) {
-        const float s = slope[c], r = roughness[c], h = step[c];
-        const float v = std::max(windows.var_max[c], 0.0f);
         // Slope: tan(s_crit) - tan(s) >= s_crit - s, so a slope more than 8 sd (of the gradient) below
         // its limit in angle is also below it in gradient: no tan needed for most cells.
-        const float var_g = v * l.inv_sxx;
-        const float ds = l.s_crit - s;
-        p_slope[c] = (ds > 0.0f && ds * ds > 64.0f * var_g) ? 0.0f : exceed_from_variance(std::tan(s), var_g, l.tan_crit);
-        p_rough[c] = exceed_from_variance(r, (r * r + v) * l.inv_dof2, l.r_crit);
+        var_g[c] = std::max(var_max[c], 0.0f) * l.inv_sxx;
+        const float ds = l.s_crit - slope[c];
+        const int below = (ds > 0.0f) & (ds * ds > 64.0f * var_g[c]);
+        p_slope[c] = below ? 0.0f : kNeedsTan;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float r = roughness[c], v = std::max(var_max[c], 0.0f);
+        p_rough[c] = screened_exceedance(r, (r * r + v) * l.inv_dof2, l.r_crit, z_rough[c]);
+    }
+    for (int c = 0; c < cols; ++c) {  // the step's variance first (a loop with fewer selects vectorises)
+        const float v = std::max(var_max[c], 0.0f);
         const float spread = windows.step_upper[c] - windows.step_raw[c];
-        const float var_h = std::isfinite(spread) ? spread * spread * l.step_scale2 : 2.0f * v;
-        p_step[c] = exceed_from_variance(h, spread < 0.0f ? 0.0f : var_h, l.h_crit);
+        const float var_h = spread - spread == 0.0f ? spread * spread * l.step_scale2 : 2.0f * v;
+        z_step[c] = spread < 0.0f ? 0.0f : var_h;
+    }
+    for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(step[c], z_step[c], l.h_crit, z_step[c]);
+    for (int c = 0; c < cols; ++c) {
+        if (p_slope[c] == kNeedsTan) p_slope[c] = exceed_from_variance(std::tan(slope[c]), var_g[c], l.tan_crit);
+        if (p_rough[c] == kNeedsTail) p_rough[c] = gaussian_upper_tail(z_rough[c]);
+        if (p_step[c] == kNeedsTail) p_step[c] = gaussian_upper_tail(z_step[c]);
     }
 }
 
@@ -165,12 +198,12 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     // uncertainty).
     const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3};
     const int cols = static_cast<int>(slope.cols());
-    std::vector<float> scratch(2 * static_cast<std::size_t>(cols));
+    std::vector<float> scratch(3 * static_cast<std::size_t>(cols));
     const auto cell_row = [&](const UncertaintyWindowRow& windows) {
         const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
         const float *s = slope.data() + offset, *r = roughness.data() + offset, *h = step.data() + offset;
         float *ps = p_slope.data() + offset, *pr = p_rough.data() + offset, *ph = p_step.data() + offset;
-        exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph);
+        exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph, scratch.data());
         combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
     };
     sweep_uncertainty_windows(variance, lower, upper, input(map, "elevation"), {fit_half, first_half, second_half},
