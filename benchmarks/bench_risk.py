@@ -3,9 +3,12 @@ counts, and the segmenter's probability output against the mask-only path.
 
 Single thread for the C++ figures (they run in one thread; the GIL is released). The map: 0.1 m
 cells, rolling terrain with 2 cm noise, variance 1e-4..4e-3 m^2, bounds -/+ 2 sigma, class counts of
-18 classes on a 13,000-cell camera wedge. C++ figures are the minimum over the repetitions of the
+18 classes on a 13,000-cell camera wedge. The headline figure is measured as the pipeline pays it:
+every frame's map is a fresh snapshot, so the ten risk layers are created anew each time (here: they
+are removed before each repetition, untimed). C++ figures are the minimum over the repetitions of the
 process CPU time (single thread; the shared machine's load inflates wall clock, given in the notes);
-the segmenter pair is wall clock, interleaved (mask, probabilities, mask, ...) so both see the same load. Run: python benchmarks/run.py --only risk
+the segmenter pair is wall clock, round-robin (mask, probabilities, mask, ...) in one process so both
+see the same load, with the median of the paired ratios beside min/min. Run: python benchmarks/run.py --only risk
 """
 
 from __future__ import annotations
@@ -57,25 +60,47 @@ def _risk_map():
     return grid, geometry, fusion, int(wedge.sum())
 
 
+# The layers compute_uncertainty and RiskFusion.compute write (a fresh snapshot has none of them).
+RISK_LAYERS = ("slope_exceed_probability", "roughness_exceed_probability", "step_exceed_probability",
+               "geometric_lethal_probability", "geometric_safe_cost", "traversable_probability", "expected_cost",
+               "risk_cost", "semantic_expected_cost", "semantic_cost_std")
+
+
+def _timed_fresh(grid, function, repeats: int, clock=time.process_time) -> tuple[float, float]:
+    """As _timed, on a map without the risk layers each time (removed untimed), as a new snapshot."""
+    times = []
+    for _ in range(repeats):
+        for name in RISK_LAYERS:
+            if name in grid:
+                grid.remove_layer(name)
+        start = clock()
+        function()
+        times.append(clock() - start)
+    return min(times) * 1e3, statistics.median(times) * 1e3
+
+
 def run(ctx) -> list[dict]:
     repeats = 5 if ctx.quick else 30
     grid, geometry, fusion, wedge = _risk_map()
+    both_call = lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid))  # noqa: E731
+    fresh = _timed_fresh(grid, both_call, repeats)
+    fresh_wall = _timed_fresh(grid, both_call, repeats, time.perf_counter)
     uncertainty = _timed(lambda: geometry.compute_uncertainty(grid, 2.0), repeats)
     risk = _timed(lambda: fusion.compute(grid), repeats)
-    both = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid)), repeats)
-    wall = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid)), repeats, time.perf_counter)
+    both = _timed(both_call, repeats)
     rows = [
-        {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion", "value": both[0],
-         "unit": "ms", "target": "<= 5 ms", "note": f"median {both[1]:.2f} ms, single thread; {wedge} cells with counts; wall clock "
-                 f"min {wall[0]:.2f} ms, median {wall[1]:.2f} ms"},
-        {"figure": "  of which geometric uncertainty (5 sliding passes + erfc where needed)", "value": uncertainty[0],
+        {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion, layers created", "value": fresh[0],
+         "unit": "ms", "target": "<= 5 ms", "note": f"median {fresh[1]:.2f} ms, single thread, on a map without the risk "
+                 f"layers (as every frame's snapshot); {wedge} cells with counts; wall clock min {fresh_wall[0]:.2f} ms, "
+                 f"median {fresh_wall[1]:.2f} ms; into existing layers {both[0]:.2f} ms (median {both[1]:.2f})"},
+        {"figure": "  of which geometric uncertainty (one window sweep + tabulated normal tail)", "value": uncertainty[0],
          "unit": "ms", "note": f"median {uncertainty[1]:.2f} ms"},
         {"figure": "  of which risk fusion (18 classes, CVaR 0.9)", "value": risk[0], "unit": "ms",
          "note": f"median {risk[1]:.2f} ms"},
     ]
     rows += _projection_rows(repeats)
     if not ctx.quick:
-        rows += _segmenter_rows(repeats=12)
+        rows += _segmenter_rows(repeats=15)
     return rows
 
 
@@ -111,6 +136,7 @@ def _segmenter_rows(repeats: int) -> list[dict]:
     from hybridtrav.segmentation.segmenter import TorchScriptSegmenter
 
     segmenter = TorchScriptSegmenter(demo_model_path())
+    chosen = segmenter.tuning.key() if segmenter.tuning is not None else "plain"
     image = (np.random.default_rng(1).random((400, 640, 3)) * 255).astype(np.uint8)
     for _ in range(2):
         segmenter.segment_probabilities(image, (640, 400))
@@ -124,10 +150,11 @@ def _segmenter_rows(repeats: int) -> list[dict]:
     return [
         {"figure": f"demo ERFNet mask only, 640 x 400 in, {segmenter.input_size[0]} x {segmenter.input_size[1]} "
                    f"net, {segmenter.num_threads} threads, {segmenter.precision}", "value": mask, "unit": "ms",
-         "note": f"median {statistics.median(mask_times):.1f} ms"},
-        {"figure": "  the same with softmax probabilities at network resolution", "value": probability,
+         "note": f"median {statistics.median(mask_times):.1f} ms; autotuned variant {chosen}"},
+        {"figure": "  the same with softmax probabilities at network resolution (same variant)", "value": probability,
          "unit": "ms", "target": "<= 1.15 x mask only",
-         "note": f"min/min {probability / mask:.3f}x, median of paired ratios {statistics.median(ratios):.3f}x"},
+         "note": f"min/min {probability / mask:.3f}x, median of {len(ratios)} paired ratios "
+                 f"{statistics.median(ratios):.3f}x (round-robin in one process)"},
     ]
 
 
