@@ -66,33 +66,36 @@ RISK_LAYERS = ("slope_exceed_probability", "roughness_exceed_probability", "step
                "risk_cost", "semantic_expected_cost", "semantic_cost_std")
 
 
-def _timed_fresh(grid, function, repeats: int, clock=time.process_time) -> tuple[float, float]:
-    """As _timed, on a map without the risk layers each time (removed untimed), as a new snapshot."""
-    times = []
+def _timed_pairs(grid, function, repeats: int, clock=time.process_time) -> tuple[list[float], list[float]]:
+    """Times (ms) of ``function`` on a map without the risk layers (removed untimed, as a new snapshot)
+    and into the existing layers, alternately, so that a burst of load from other processes hits both."""
+    fresh, existing = [], []
     for _ in range(repeats):
         for name in RISK_LAYERS:
             if name in grid:
                 grid.remove_layer(name)
-        start = clock()
-        function()
-        times.append(clock() - start)
-    return min(times) * 1e3, statistics.median(times) * 1e3
+        for times in (fresh, existing):
+            start = clock()
+            function()
+            times.append((clock() - start) * 1e3)
+    return fresh, existing
 
 
 def run(ctx) -> list[dict]:
     repeats = 5 if ctx.quick else 30
     grid, geometry, fusion, wedge = _risk_map()
     both_call = lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid))  # noqa: E731
-    fresh = _timed_fresh(grid, both_call, repeats)
-    fresh_wall = _timed_fresh(grid, both_call, repeats, time.perf_counter)
+    fresh_times, existing_times = _timed_pairs(grid, both_call, repeats)
+    fresh = min(fresh_times), statistics.median(fresh_times)
+    both = min(existing_times), statistics.median(existing_times)
+    fresh_wall = min(_timed_pairs(grid, both_call, repeats, time.perf_counter)[0])
     uncertainty = _timed(lambda: geometry.compute_uncertainty(grid, 2.0), repeats)
     risk = _timed(lambda: fusion.compute(grid), repeats)
-    both = _timed(both_call, repeats)
     rows = [
         {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion, layers created", "value": fresh[0],
          "unit": "ms", "target": "<= 5 ms", "note": f"median {fresh[1]:.2f} ms, single thread, on a map without the risk "
-                 f"layers (as every frame's snapshot); {wedge} cells with counts; wall clock min {fresh_wall[0]:.2f} ms, "
-                 f"median {fresh_wall[1]:.2f} ms; into existing layers {both[0]:.2f} ms (median {both[1]:.2f})"},
+                 f"layers (as every frame's snapshot); {wedge} cells with counts; wall clock min {fresh_wall:.2f} ms; "
+                 f"into existing layers, alternating with it, {both[0]:.2f} ms (median {both[1]:.2f})"},
         {"figure": "  of which geometric uncertainty (one window sweep + tabulated normal tail)", "value": uncertainty[0],
          "unit": "ms", "note": f"median {uncertainty[1]:.2f} ms"},
         {"figure": "  of which risk fusion (18 classes, CVaR 0.9)", "value": risk[0], "unit": "ms",
