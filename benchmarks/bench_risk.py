@@ -81,9 +81,29 @@ def _timed_pairs(grid, function, repeats: int, clock=time.process_time) -> tuple
     return fresh, existing
 
 
+def _pipeline_fusion():
+    """The RiskFusion `Pipeline` runs in fusion mode risk with the shipped settings (semantics/risk.py:
+    the definition's lethal probability, the slope-conditioned prior, the shipped model's confusion)."""
+    from hybridtrav.config.settings import load_pipeline_config
+    from hybridtrav.pipeline.build import make_risk_fusion
+
+    return make_risk_fusion(load_pipeline_config(None, {"fusion": {"mode": "risk"}}, use_environment=False))
+
+
+def _core_fusion_only(fusion):
+    """The same fusion reduced to the core's own work (no Python-side calibration model)."""
+    import copy
+
+    core = copy.copy(fusion)
+    core.geometry, core.slope_prior, core.confusion = None, None, None
+    return core
+
+
 def run(ctx) -> list[dict]:
     repeats = 5 if ctx.quick else 30
-    grid, geometry, fusion, wedge = _risk_map()
+    grid, geometry, _, wedge = _risk_map()
+    fusion = _pipeline_fusion()
+    core_only = _core_fusion_only(fusion)
     both_call = lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid))  # noqa: E731
     fresh_times, existing_times = _timed_pairs(grid, both_call, repeats)
     fresh = min(fresh_times), statistics.median(fresh_times)
@@ -91,15 +111,22 @@ def run(ctx) -> list[dict]:
     fresh_wall = min(_timed_pairs(grid, both_call, repeats, time.perf_counter)[0])
     uncertainty = _timed(lambda: geometry.compute_uncertainty(grid, 2.0), repeats)
     risk = _timed(lambda: fusion.compute(grid), repeats)
+    core = _timed(lambda: core_only.compute(grid), repeats)
+    core_both = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), core_only.compute(grid)), repeats)
     rows = [
-        {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion, layers created", "value": fresh[0],
-         "unit": "ms", "target": "<= 5 ms", "note": f"median {fresh[1]:.2f} ms, single thread, on a map without the risk "
-                 f"layers (as every frame's snapshot); {wedge} cells with counts; wall clock min {fresh_wall:.2f} ms; "
-                 f"into existing layers, alternating with it, {both[0]:.2f} ms (median {both[1]:.2f})"},
-        {"figure": "  of which geometric uncertainty (one window sweep + tabulated normal tail)", "value": uncertainty[0],
+        {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion as the pipeline runs them",
+         "value": fresh[0], "unit": "ms", "target": "<= 5 ms",
+         "note": f"median {fresh[1]:.2f} ms, single thread, shipped settings (definition-mode lethal probability, "
+                 f"slope prior, the demo model's confusion), on a map without the risk layers (as every frame's "
+                 f"snapshot); {wedge} cells with counts; wall clock min {fresh_wall:.2f} ms; into existing layers, "
+                 f"alternating with it, {both[0]:.2f} ms (median {both[1]:.2f})"},
+        {"figure": "  of which geometric uncertainty (C++: one window sweep + tabulated normal tail)", "value": uncertainty[0],
          "unit": "ms", "note": f"median {uncertainty[1]:.2f} ms"},
-        {"figure": "  of which risk fusion (18 classes, CVaR 0.9)", "value": risk[0], "unit": "ms",
-         "note": f"median {risk[1]:.2f} ms"},
+        {"figure": "  of which risk fusion (18 classes, CVaR 0.9; Python calibration model + C++ core)", "value": risk[0],
+         "unit": "ms", "note": f"median {risk[1]:.2f} ms"},
+        {"figure": "  the C++ core alone: uncertainty + fusion without the Python calibration model", "value": core_both[0],
+         "unit": "ms", "note": f"fusion alone {core[0]:.2f} ms (median {core[1]:.2f}); what the pipeline would cost "
+                               "with that model moved into the core (docs/risk.md, requests R1-R3)"},
     ]
     rows += _projection_rows(repeats)
     if not ctx.quick:
