@@ -109,7 +109,7 @@ def _exit_if_interrupted(summary) -> None:
 
 
 # the demo is short: every frame gets a picture and a video frame (the run waits for the drawing)
-DEMO_OUTPUTS = {"pictures": True, "animation_every": 1, "render_when_busy": "wait", "bag_every": 5}
+DEMO_OUTPUTS = {"pictures": True, "animation_every": 1, "video_fps": 10.0, "render_when_busy": "wait", "bag_every": 5}
 
 
 def demo_command(

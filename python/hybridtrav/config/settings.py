@@ -89,7 +89,8 @@ class OutputSettings(_Section):
     pictures_every: int = Field(1, ge=1, description="with pictures: every n-th frame gets a picture")
     animation: bool = Field(True, description="drive.mp4, the drive at the data's real rate (imageio-ffmpeg)")
     animation_every: int = Field(5, ge=1, description="draw every n-th frame for the video (held until the next)")
-    video_fps: float = Field(10.0, gt=0.0, description="frame rate of drive.mp4 (pictures keep their stamps)")
+    video_fps: float = Field(2.0, gt=0.0, description="frame rate of drive.mp4 (pictures keep their stamps): "
+                             "10 Hz data / animation_every 5 = 2, each picture encoded once")
     video_style: Literal["fast", "figure"] = Field(
         "fast", description="video pictures drawn with arrays (fast, ~10 ms) or as the matplotlib frame pictures")
     render_when_busy: Literal["drop", "wait"] = Field(

@@ -58,8 +58,12 @@ class VideoWriter:
             raise ValueError(f"video pictures need an even width and height, got {width}x{height}")
         self._size = (width, height)
         self._temp.parent.mkdir(parents=True, exist_ok=True)
+        # x264's "veryfast" preset: 1.7 s of CPU per 100 frames of 1200 x 600 instead of 4.3 s with the
+        # default "medium" (measured on a 2-core AVX2 EPYC), at about the same size: the encoder runs
+        # beside the pipeline on the same cores, so its CPU is the run's
         self._encoder = self._ffmpeg.write_frames(str(self._temp), (width, height), fps=self.fps,
-                                                  quality=self.quality, macro_block_size=2)
+                                                  quality=self.quality, macro_block_size=2,
+                                                  output_params=["-preset", "veryfast"])
         self._encoder.send(None)  # start ffmpeg
 
     def _emit(self, until_time: float) -> None:

@@ -47,8 +47,8 @@ def test_pictures_every_n_and_the_video(sequence, tmp_path):
                            overrides(pictures=True, pictures_every=2, render_when_busy="wait"))
     assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == ["000000.png", "000002.png", "000004.png"]
     count, fps, size = probe_video(summary.written["animation"])
-    assert (fps, size) == (10.0, (1200, 600))
-    assert count == FRAMES  # 10 Hz frames, one video frame each: real time
+    assert (fps, size) == (2.0, (1200, 600))
+    assert count == 2  # every 5th frame of 10 Hz data drawn (0 s, 0.5 s): one 2 fps video frame each, real time
 
 
 def test_a_busy_worker_drops_frames_and_says_so(tmp_path):

@@ -53,7 +53,7 @@ outputs:
   pictures_every: 1       # with pictures: every n-th frame
   animation: true         # drive.mp4 at the data's real rate, encoded as it goes (needs imageio-ffmpeg)
   animation_every: 5      # draw every n-th frame for the video (2 pictures/s at 10 Hz, each held until the next)
-  video_fps: 10.0
+  video_fps: 2.0          # the video's frame rate: 10 Hz data / animation_every, so each picture is encoded once
   video_style: fast       # video pictures drawn with arrays (~10 ms, io/video_frame.py) or figure (matplotlib, ~0.4 s)
   render_when_busy: drop  # render queue full: drop that frame's picture (the run never waits) or wait
   render_queue: 4         # frames waiting to be drawn at most (memory stays flat)
