@@ -23,6 +23,7 @@ import numpy as np
 
 from hybridtrav.config.settings import PipelineConfig, load_pipeline_config
 from hybridtrav.pipeline.frame import Frame
+from hybridtrav.pipeline.heap import TRIM_EVERY, release_free_heap
 from hybridtrav.pipeline.outputs import RunOutputs
 from hybridtrav.pipeline.pipeline import Pipeline, PipelineResult
 
@@ -91,6 +92,8 @@ def run_frames(
             totals[stage] = totals.get(stage, 0.0) + seconds
         summary.frames += 1
         summary.last, summary.last_image = result, frame.image
+        if summary.frames % TRIM_EVERY == 0:  # memory flat over hours (pipeline/heap.py)
+            release_free_heap()
         if on_frame is not None:
             on_frame(summary.frames, result)
         if stopped():
