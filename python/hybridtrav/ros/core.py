@@ -94,17 +94,11 @@ class NodeCore:
             stats: dict[str, float] = dict(sorted(self.counts.items()))
         if self.live is not None:
             live = self.live.stats
-            stats.update(
-                dropped_clouds=live.dropped_clouds,
-                dropped_images=live.dropped_images,
-                generations=live.generations,
-                pipeline_errors=live.errors,
-            )
+            stats.update(dropped_clouds=live.dropped_clouds, dropped_images=live.dropped_images,
+                         generations=live.generations, pipeline_errors=live.errors)
         if self._step is not None:
             stats["last_step_stamp"], stats["last_step_seconds"] = self._step
-        stats["last_cloud_stamp"] = (
-            float(self._last_cloud_stamp) if np.isfinite(self._last_cloud_stamp) else -1.0
-        )
+        stats["last_cloud_stamp"] = float(self._last_cloud_stamp) if np.isfinite(self._last_cloud_stamp) else -1.0
         return stats
 
     def publish_stats(self) -> None:
