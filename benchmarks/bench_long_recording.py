@@ -156,7 +156,8 @@ def run(ctx) -> list[dict]:
                 {"figure": f"{label}: CPU time of the run's process per frame", "value": round(1000 * r["cpu_s"] / r["frames"]),
                  "unit": "ms", "note": "all threads of the pipeline's process (not the render worker); on a shared "
                  "machine a steadier figure than wall time"},
-                {"figure": f"{label}: 6,000 frames (extrapolated)", "value": round(TARGET_FRAMES / fps / 60, 1),
+                {"figure": f"{label}: 6,000 frames" + ("" if r["frames"] == TARGET_FRAMES else " (extrapolated)"),
+                 "value": round(TARGET_FRAMES / fps / 60, 1),
                  "unit": "min", "target": "<= 5 (geometry-only)" if segmenter == "none" else "",
                  "note": f"mean per frame: {r['stage_ms']}"},
                 {"figure": f"{label}: RSS after 10 % / end / peak", "value": round(r["rss_end"], 1), "unit": "MiB",
@@ -167,7 +168,8 @@ def run(ctx) -> list[dict]:
                  "(by design: they grow with the area driven, up to global_map.max_ram_mib, then spill to disk)"},
                 {"figure": f"{label}: RSS growth 10 % -> end, without the whole-drive tiles",
                  "value": round(r["rss_end"] - r["rss_early"] - r["tiles_growth"], 1), "unit": "MiB", "target": "~0"},
-                {"figure": f"{label}: output size, extrapolated to 6,000 frames",
+                {"figure": f"{label}: output size, " + ("6,000 frames" if r["frames"] == TARGET_FRAMES
+                                                          else "extrapolated to 6,000 frames"),
                  "value": round(extrapolated_mib(r), 1), "unit": "MiB", "target": "<= 300",
                  "note": f"{r['out_mib']:.1f} MiB for {r['frames']} frames ("
                  + ", ".join(f"{k} {v:.1f}" for k, v in r["sizes"].items())
