@@ -59,7 +59,7 @@ class CachingProbabilitySegmenter:
         size = f"_{output_size[0]}x{output_size[1]}" if output_size else ""
         path = self.folder / f"{key}{size}.npz"
         if path.is_file():
-            with np.load(path) as data:
+            with np.load(path, allow_pickle=False) as data:
                 probabilities = data["probabilities"].astype(np.float32)
                 probabilities /= probabilities.sum(axis=-1, keepdims=True)
                 return ClassProbabilities(data["mask"], probabilities, data["channel_ids"])
