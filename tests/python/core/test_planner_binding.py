@@ -10,6 +10,8 @@ import pytest
 
 from hybridtrav import _core
 
+from hand_made_maps import paint_box
+
 
 def _map(length_x=12.0, length_y=6.0, center=(5.0, 0.0), fill=0.0) -> _core.GridMap:
     grid = _core.GridMap(length=(length_x, length_y), resolution=0.1, center=center)
@@ -23,16 +25,6 @@ def _settings(**changes) -> _core.LatticePlannerSettings:
     )
     base.update(changes)
     return _core.LatticePlannerSettings(**base)
-
-
-def _paint(grid, x0, x1, y0, y1, value=1.0):
-    layer = grid["cost"]  # a writable view; rows along y, cols along x
-    rows, cols = grid.shape
-    x = np.array([grid.position_of(0, c)[0] for c in range(cols)])
-    y = np.array([grid.position_of(r, 0)[1] for r in range(rows)])
-    inside_x = (x >= x0 - 1e-9) & (x <= x1 + 1e-9)
-    inside_y = (y >= y0 - 1e-9) & (y <= y1 + 1e-9)
-    layer[np.ix_(inside_y, inside_x)] = value
 
 
 def test_straight_line_has_exactly_the_distance_as_length():
@@ -52,8 +44,8 @@ def test_straight_line_has_exactly_the_distance_as_length():
 
 def test_corridor_narrower_than_the_length_is_driven_lengthwise():
     grid = _map(center=(6.0, 0.0), length_y=8.0)
-    _paint(grid, 5.0, 7.0, -4.0, -0.45)
-    _paint(grid, 5.0, 7.0, 0.45, 4.0)
+    paint_box(grid, "cost", 5.0, 7.0, -4.0, -0.45)
+    paint_box(grid, "cost", 5.0, 7.0, 0.45, 4.0)
     planner = _core.LatticePlanner(_settings())
     result = planner.plan(grid, "cost", (2.0, 2.0, 0.0), (10.0, -2.0))
     assert result.ok, result.message
@@ -61,8 +53,8 @@ def test_corridor_narrower_than_the_length_is_driven_lengthwise():
     assert inside.sum() >= 5
     assert np.all(np.abs(result.poses[inside, 2]) < 0.15)
     # The same robot cannot pass a gap narrower than its width, at any heading.
-    _paint(grid, 5.0, 7.0, -0.4, 0.4)
-    _paint(grid, 5.0, 7.0, -0.1, 0.1, 0.0)
+    paint_box(grid, "cost", 5.0, 7.0, -0.4, 0.4)
+    paint_box(grid, "cost", 5.0, 7.0, -0.1, 0.1, 0.0)
     blocked = planner.plan(grid, "cost", (2.0, 2.0, 0.0), (10.0, -2.0))
     assert blocked.status == "goal_enclosed"
     assert "walled off" in blocked.message
@@ -71,7 +63,7 @@ def test_corridor_narrower_than_the_length_is_driven_lengthwise():
 
 def test_statuses_say_why():
     grid = _map()
-    _paint(grid, 0.3, 0.5, -0.1, 0.1)
+    paint_box(grid, "cost", 0.3, 0.5, -0.1, 0.1)
     planner = _core.LatticePlanner(_settings())
     start_blocked = planner.plan(grid, "cost", (0.0, 0.0, 0.0), (8.0, 0.0))
     assert (start_blocked.status, start_blocked.block_reason) == ("start_blocked", "lethal_cell")
@@ -112,7 +104,7 @@ def test_bad_input_raises_clear_errors():
 def test_plans_in_parallel_threads_agree():
     # The search releases the GIL and the planner may be shared between threads.
     grid = _map(fill=0.2)
-    _paint(grid, 4.0, 4.4, -3.0, 1.0)
+    paint_box(grid, "cost", 4.0, 4.4, -3.0, 1.0)
     planner = _core.LatticePlanner(_settings(cost_weight=5.0, unknown_policy="fixed_cost"))
     results = [None] * 4
 

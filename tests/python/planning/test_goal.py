@@ -11,6 +11,8 @@ from hybridtrav import _core
 from hybridtrav.planning.goal import goal_ahead
 from hybridtrav.planning.planner import PlannerConfig
 
+from hand_made_maps import paint_box
+
 ROBOT = PlannerConfig(footprint_length=1.5, footprint_width=1.0, min_turning_radius=1.0, in_place_rotation=True,
                       cost_weight=0.0)
 
@@ -19,14 +21,6 @@ def _map(fill=0.0):
     grid = _core.GridMap(length=(30.0, 20.0), resolution=0.1, center=(10.0, 0.0))
     grid.add_layer("fused_cost", fill)
     return grid
-
-
-def _paint(grid, x0, x1, y0, y1, value=1.0):
-    rows, cols = grid.shape
-    x = np.array([grid.position_of(0, c)[0] for c in range(cols)])
-    y = np.array([grid.position_of(r, 0)[1] for r in range(rows)])
-    layer = grid["fused_cost"]
-    layer[np.ix_((y >= y0 - 1e-9) & (y <= y1 + 1e-9), (x >= x0 - 1e-9) & (x <= x1 + 1e-9))] = value
 
 
 def test_free_ground_goal_is_the_point_ahead():
@@ -40,7 +34,7 @@ def test_free_ground_goal_is_the_point_ahead():
 
 def test_goal_on_a_boulder_moves_to_where_the_footprint_fits():
     grid = _map()
-    _paint(grid, 9.0, 11.0, -1.0, 1.0)  # a 2 x 2 m boulder on the target
+    paint_box(grid, "fused_cost", 9.0, 11.0, -1.0, 1.0)  # a 2 x 2 m boulder on the target
     goal, outcome = goal_ahead(grid, (0.0, 0.0, 0.0), 10.0, ROBOT)
     assert outcome.ok, outcome.message
     # the path ends where the footprint fits: its inscribed half-width (0.5 m) from the boulder
@@ -55,7 +49,7 @@ def test_goal_on_a_boulder_moves_to_where_the_footprint_fits():
 def test_goal_inside_an_enclosure_is_moved_out_of_it():
     grid = _map()
     for x0, x1, y0, y1 in ((8.0, 12.0, -2.0, -1.8), (8.0, 12.0, 1.8, 2.0), (8.0, 8.2, -2.0, 2.0), (11.8, 12.0, -2.0, 2.0)):
-        _paint(grid, x0, x1, y0, y1)
+        paint_box(grid, "fused_cost", x0, x1, y0, y1)
     goal, outcome = goal_ahead(grid, (0.0, 0.0, 0.0), 10.0, ROBOT)
     assert outcome.ok, outcome.message
     inside = 8.0 < goal[0] < 12.0 and -2.0 < goal[1] < 2.0
@@ -65,7 +59,7 @@ def test_goal_inside_an_enclosure_is_moved_out_of_it():
 
 def test_blocked_start_ends_the_search_with_its_reason():
     grid = _map()
-    _paint(grid, -0.3, 0.3, -0.3, 0.3)
+    paint_box(grid, "fused_cost", -0.3, 0.3, -0.3, 0.3)
     goal, outcome = goal_ahead(grid, (0.0, 0.0, 0.0), 10.0, ROBOT)
     assert (outcome.status, outcome.block_reason) == ("start_blocked", "lethal_cell")
     assert goal == pytest.approx((10.0, 0.0), abs=0.1)  # the goal that was aimed at, for the picture
@@ -84,7 +78,7 @@ def test_robot_outside_the_map_and_no_known_cell():
 
 def test_a_wall_across_the_map_keeps_the_goal_on_the_robot_side():
     grid = _map()
-    _paint(grid, 3.0, 3.4, -10.0, 10.0)  # a wall across the whole map
+    paint_box(grid, "fused_cost", 3.0, 3.4, -10.0, 10.0)  # a wall across the whole map
     goal, outcome = goal_ahead(grid, (0.0, 0.0, 0.0), 10.0, ROBOT)
     assert outcome.ok, outcome.message
     assert 2.0 < goal[0] < 3.0 and abs(goal[1]) < 0.2  # just in front of it

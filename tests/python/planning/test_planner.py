@@ -13,6 +13,8 @@ from hybridtrav.config.settings import load_pipeline_config
 from hybridtrav.geometry.robots import load_robot_preset
 from hybridtrav.planning.planner import PlannerConfig, plan_on_grid
 
+from hand_made_maps import paint_box
+
 # a long thin robot: passes a 0.9 m gap lengthwise only
 THIN = PlannerConfig(footprint_length=1.55, footprint_width=0.55, min_turning_radius=1.0, in_place_rotation=True,
                      cost_weight=0.0, heuristic_weight=1.0)
@@ -22,17 +24,6 @@ def _map(length_x=12.0, length_y=8.0, center=(5.0, 0.0), fill=0.0):
     grid = _core.GridMap(length=(length_x, length_y), resolution=0.1, center=center)
     grid.add_layer("cost", fill)
     return grid
-
-
-def _paint(grid, x0, x1, y0, y1, value=1.0):
-    """Set the cells whose centres lie in [x0, x1] x [y0, y1] (rows along y, cols along x)."""
-    rows, cols = grid.shape
-    x = np.array([grid.position_of(0, c)[0] for c in range(cols)])
-    y = np.array([grid.position_of(r, 0)[1] for r in range(rows)])
-    inside_x = (x >= x0 - 1e-9) & (x <= x1 + 1e-9)
-    inside_y = (y >= y0 - 1e-9) & (y <= y1 + 1e-9)
-    layer = grid["cost"]
-    layer[np.ix_(inside_y, inside_x)] = value
 
 
 def test_free_straight_line_is_exactly_the_distance():
@@ -60,8 +51,8 @@ def test_uniform_cost_multiplies_the_length():
 def test_corridor_passable_only_lengthwise():
     # a 0.9 m gap in a 2 m thick wall across y: 1.55 x 0.55 fits through lengthwise, not sideways
     grid = _map()
-    _paint(grid, 5.0, 7.0, -4.0, -0.45)
-    _paint(grid, 5.0, 7.0, 0.45, 4.0)
+    paint_box(grid, "cost", 5.0, 7.0, -4.0, -0.45)
+    paint_box(grid, "cost", 5.0, 7.0, 0.45, 4.0)
     outcome = plan_on_grid(grid, "cost", (2.0, 2.0, 0.0), (10.0, -2.0), THIN)
     assert outcome.ok, outcome.message
     inside = np.abs(outcome.poses[:, 0] - 6.0) <= 0.4
@@ -73,8 +64,8 @@ def test_corridor_passable_only_lengthwise():
     square = THIN.model_copy(update={"footprint_width": 1.55})
     assert plan_on_grid(grid, "cost", (2.0, 2.0, 0.0), (10.0, -2.0), square).status == "goal_enclosed"
     # and a gap narrower than the width (cell centres -0.1 .. 0.1) closes it at every heading
-    _paint(grid, 5.0, 7.0, -0.4, 0.4)
-    _paint(grid, 5.0, 7.0, -0.1, 0.1, 0.0)
+    paint_box(grid, "cost", 5.0, 7.0, -0.4, 0.4)
+    paint_box(grid, "cost", 5.0, 7.0, -0.1, 0.1, 0.0)
     closed = plan_on_grid(grid, "cost", (2.0, 2.0, 0.0), (10.0, -2.0), THIN)
     assert closed.status == "goal_enclosed" and not closed.ok
     assert "walled off" in closed.message and closed.poses.shape == (0, 3)
@@ -84,9 +75,9 @@ def test_corridor_passable_only_lengthwise():
 def test_u_trap_is_left_and_driven_around():
     # the robot starts inside a U open towards -x, facing +x (into the closed end); the goal lies beyond
     grid = _map(length_x=16.0, length_y=12.0, center=(4.0, 0.0))
-    _paint(grid, 3.0, 3.4, -3.0, 3.0)      # the closed end
-    _paint(grid, -2.0, 3.4, 2.6, 3.0)      # the arms
-    _paint(grid, -2.0, 3.4, -3.0, -2.6)
+    paint_box(grid, "cost", 3.0, 3.4, -3.0, 3.0)      # the closed end
+    paint_box(grid, "cost", -2.0, 3.4, 2.6, 3.0)      # the arms
+    paint_box(grid, "cost", -2.0, 3.4, -3.0, -2.6)
     outcome = plan_on_grid(grid, "cost", (1.0, 0.0, 0.0), (8.0, 0.0), THIN)
     assert outcome.ok, outcome.message
     # it must leave through the open side: some pose lies left of the U's open end
@@ -100,10 +91,10 @@ def test_u_trap_is_left_and_driven_around():
 def test_goal_behind_a_wall_is_enclosed_and_said_so():
     grid = _map()
     # a closed box of wall around the goal
-    _paint(grid, 7.0, 10.0, -2.0, -1.8)
-    _paint(grid, 7.0, 10.0, 1.8, 2.0)
-    _paint(grid, 7.0, 7.2, -2.0, 2.0)
-    _paint(grid, 9.8, 10.0, -2.0, 2.0)
+    paint_box(grid, "cost", 7.0, 10.0, -2.0, -1.8)
+    paint_box(grid, "cost", 7.0, 10.0, 1.8, 2.0)
+    paint_box(grid, "cost", 7.0, 7.2, -2.0, 2.0)
+    paint_box(grid, "cost", 9.8, 10.0, -2.0, 2.0)
     outcome = plan_on_grid(grid, "cost", (0.0, 0.0, 0.0), (8.5, 0.0), THIN)
     assert outcome.status == "goal_enclosed"
     assert "walled off" in outcome.message
@@ -113,7 +104,7 @@ def test_goal_behind_a_wall_is_enclosed_and_said_so():
 @pytest.mark.parametrize("value, reason", [(1.0, "lethal_cell"), (np.nan, "unknown_fraction")])
 def test_start_and_goal_blocked_say_why(value, reason):
     grid = _map()
-    _paint(grid, -0.5, 0.5, -0.5, 0.5, value)
+    paint_box(grid, "cost", -0.5, 0.5, -0.5, 0.5, value)
     start = plan_on_grid(grid, "cost", (0.0, 0.0, 0.0), (8.0, 0.0), THIN, robot_at_start=False)
     assert (start.status, start.block_reason) == ("start_blocked", reason)
     assert "start pose" in start.message and "blocked" in start.message
@@ -147,7 +138,7 @@ def test_the_ground_under_the_robot_is_not_unknown_to_it():
 
 def test_small_budget_is_exhausted_and_said_so():
     grid = _map()
-    _paint(grid, 4.0, 4.4, -3.0, 1.0)
+    paint_box(grid, "cost", 4.0, 4.4, -3.0, 1.0)
     outcome = plan_on_grid(grid, "cost", (0.0, 0.0, 0.0), (9.0, 0.0), THIN.model_copy(update={"max_expansions": 3}))
     assert outcome.status == "budget_exhausted" and outcome.expansions == 3
     assert "max_expansions" in outcome.message
@@ -219,8 +210,8 @@ def test_planner_settings_come_from_the_robot_preset():
 def test_small_wheeled_plans_with_its_own_footprint():
     # a 0.7 m gap: the small robot (0.51 x 0.43) passes, the Warthog (1.52 x 1.38) does not
     grid = _map()
-    _paint(grid, 5.0, 5.4, -4.0, -0.35)
-    _paint(grid, 5.0, 5.4, 0.35, 4.0)
+    paint_box(grid, "cost", 5.0, 5.4, -4.0, -0.35)
+    paint_box(grid, "cost", 5.0, 5.4, 0.35, 4.0)
     small = load_pipeline_config(overrides={"robot": "small_wheeled"}, use_environment=False).planner
     warthog = load_pipeline_config(use_environment=False).planner
     through = plan_on_grid(grid, "cost", (1.0, 0.0, 0.0), (9.0, 0.0), small)
