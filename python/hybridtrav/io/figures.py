@@ -23,6 +23,9 @@ from hybridtrav.semantics import ontology
 FRAME_SIZE = (1200, 600)  # pixels of a picture with the side panels (even, as video encoders need)
 MAP_ONLY_SIZE = (800, 600)
 ROBOT_COLOUR, PATH_COLOUR = "#1b7837", "#2166ac"
+# the cost colours (io/video_frame.py draws with the same ones): stops evenly spaced from cost 0 to 1
+COST_STOPS = ("#f7f7f2", "#d9ef8b", "#fee08b", "#fc8d59", "#b2182b", "#4d0000")
+LETHAL_COLOUR, UNKNOWN_COLOUR = "black", "#9e9e9e"
 
 
 @dataclass
@@ -44,10 +47,8 @@ def cost_colormap():
     """The cost colour map: white (0, free) through yellow/orange/red to dark red, black for lethal."""
     from matplotlib.colors import LinearSegmentedColormap
 
-    cmap = LinearSegmentedColormap.from_list(
-        "hybridtrav_cost", ["#f7f7f2", "#d9ef8b", "#fee08b", "#fc8d59", "#b2182b", "#4d0000"]
-    )
-    return cmap.with_extremes(over="black", bad="#9e9e9e")
+    cmap = LinearSegmentedColormap.from_list("hybridtrav_cost", list(COST_STOPS))
+    return cmap.with_extremes(over=LETHAL_COLOUR, bad=UNKNOWN_COLOUR)
 
 
 def _mask_legend(ax, mask: np.ndarray) -> None:

@@ -16,35 +16,31 @@ from typing import Optional
 
 import numpy as np
 
-from hybridtrav.io.figures import FRAME_SIZE, CostMapView
+from hybridtrav.io.figures import COST_STOPS, FRAME_SIZE, ROBOT_COLOUR, UNKNOWN_COLOUR, CostMapView
 from hybridtrav.semantics import ontology
 
-# the colour stops of io.figures.cost_colormap, evenly spaced from cost 0 to 1
-COST_STOPS = ("#f7f7f2", "#d9ef8b", "#fee08b", "#fc8d59", "#b2182b", "#4d0000")
-UNKNOWN_RGB, LETHAL_RGB, ROBOT_RGB = (158, 158, 158), (0, 0, 0), (27, 120, 55)
+
+def _rgb(hex_colour: str) -> tuple[int, int, int]:
+    return tuple(int(hex_colour[i:i + 2], 16) for i in (1, 3, 5))
+
+
+UNKNOWN_RGB, LETHAL_RGB, ROBOT_RGB = _rgb(UNKNOWN_COLOUR), (0, 0, 0), _rgb(ROBOT_COLOUR)
 BACKGROUND, TEXT_RGB = 255, (20, 20, 20)
 LEFT_WIDTH, TITLE_HEIGHT, MARGIN = 480, 34, 8
 CLASSES_NAMED = 6  # the most frequent classes of the mask get a swatch and a name
 
 
-def _rgb(hex_colour: str) -> np.ndarray:
-    return np.array([int(hex_colour[i:i + 2], 16) for i in (1, 3, 5)], np.float64)
-
-
 def cost_lut() -> np.ndarray:
-    """(256, 3) uint8: the colour of cost k / 255, linear between the stops as matplotlib's
+    """(256, 3) uint8: the colour of cost k / 255, linear between io.figures' stops as matplotlib's
     ``LinearSegmentedColormap.from_list`` interpolates them."""
-    stops = np.stack([_rgb(c) for c in COST_STOPS])
+    stops = np.array([_rgb(c) for c in COST_STOPS], np.float64)
     positions = np.linspace(0.0, 1.0, len(stops))
     levels = np.linspace(0.0, 1.0, 256)
     return np.stack([np.interp(levels, positions, stops[:, ch]) for ch in range(3)], axis=1).round().astype(np.uint8)
 
 
 _COST_LUT = cost_lut()
-_CLASS_LUT = np.zeros((256, 3), np.uint8)
-for _c in ontology.CLASSES:
-    _CLASS_LUT[_c.raw_id] = _c.rgb
-_NAMES = {c.raw_id: c.name for c in ontology.CLASSES}
+_CLASSES = {c.raw_id: c for c in ontology.CLASSES}
 
 
 def colour_cost(cost: np.ndarray) -> np.ndarray:
@@ -79,14 +75,14 @@ def _text(canvas: np.ndarray, text: str, x: int, y: int, scale: float = 0.5, col
 def _class_key(panel: np.ndarray, mask: np.ndarray) -> None:
     """Swatches and names of the mask's most frequent classes, along the panel's bottom edge."""
     counts = np.bincount(np.asarray(mask, np.uint8).ravel(), minlength=256)
-    order = [int(i) for i in np.argsort(-counts, kind="stable") if counts[i] and int(i) in _NAMES][:CLASSES_NAMED]
+    order = [int(i) for i in np.argsort(-counts, kind="stable") if counts[i] and int(i) in _CLASSES][:CLASSES_NAMED]
     x, y = 4, panel.shape[0] - 6
     for raw in order:
-        name = _NAMES[raw]
+        name = _CLASSES[raw].name
         width = 16 + 7 * len(name)
         if x + width > panel.shape[1]:
             break
-        panel[y - 11:y + 1, x:x + 12] = _CLASS_LUT[raw]
+        panel[y - 11:y + 1, x:x + 12] = _CLASSES[raw].rgb
         panel[y - 11:y + 1, x + 13:x + width] = BACKGROUND
         _text(panel, name, x + 14, y - 1, 0.38)
         x += width + 6
@@ -117,7 +113,7 @@ def compose_video_frame(view: CostMapView, image: Optional[np.ndarray] = None, m
         if picture is None:
             _text(canvas, f"{label}: none in this frame", 12, top + half // 2)
             continue
-        shown = _CLASS_LUT[np.clip(picture, 0, 255).astype(np.intp)] if picture.ndim == 2 else picture[..., :3]
+        shown = ontology.colorize(picture) if picture.ndim == 2 else picture[..., :3]
         panel, _ = _fit(shown, LEFT_WIDTH, half - 2)
         if picture.ndim == 2:
             _class_key(panel, picture)
