@@ -15,13 +15,20 @@ namespace py = pybind11;
 namespace hybridtrav::bindings {
 
 void bind_risk(py::module_& m) {
-    m.def("compute_geometric_uncertainty", [](GridMap& map, const GeometricConfig& geometry, double bounds_sigma_factor) {
+    py::enum_<LethalEvent>(m, "LethalEvent", "Which event geometric_lethal_probability is the probability of.")
+        .value("filter_windows", LethalEvent::kFilterWindows)
+        .value("definition", LethalEvent::kDefinition);
+    m.def("compute_geometric_uncertainty", [](GridMap& map, const GeometricConfig& geometry, double bounds_sigma_factor,
+                                              LethalEvent lethal_event, double step_ground_share) {
         GeometricUncertaintyConfig config;
         config.geometry = geometry;
         config.bounds_sigma_factor = bounds_sigma_factor;
+        config.lethal_event = lethal_event;
+        config.step_ground_share = step_ground_share;
         py::gil_scoped_release release;
         compute_geometric_uncertainty(map, config);
-    }, py::arg("grid_map"), py::arg("config"), py::arg("bounds_sigma_factor") = 2.0,
+    }, py::arg("grid_map"), py::arg("config"), py::arg("bounds_sigma_factor") = 2.0, py::kw_only(),
+       py::arg("lethal_event") = LethalEvent::kFilterWindows, py::arg("step_ground_share") = 1.0,
        "Write slope/roughness/step exceedance probabilities, geometric_lethal_probability and "
        "geometric_safe_cost (see geometric_uncertainty.hpp).");
     m.def("exceed_probability", &exceed_probability, py::arg("mean"), py::arg("sd"), py::arg("limit"),

@@ -10,6 +10,8 @@
 #include "hybridtrav/gaussian_tail.hpp"
 #include "hybridtrav/plane_fit.hpp"
 #include "hybridtrav/uncertainty_windows.hpp"
+#include "exceedance_screen.hpp"
+#include "lethal_definition_rows.hpp"
 
 namespace hybridtrav {
 namespace {
@@ -46,22 +48,9 @@ struct Limits {
     float inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3;
 };
 
-// exceed_from_variance without the tail evaluation: its value, or kNeedsTail where the tail must be
-// evaluated at `z` (the same d / sqrt(var)). Branch-free (selects of int masks), so that the row
-// loops vectorise; only the cells near a limit are left for the scalar pass.
-constexpr float kNeedsTail = -1.0f;
-constexpr float kNeedsTan = -2.0f;
-
-inline float screened_exceedance(float mean, float var, float limit, float& z) {
-    const float d = limit - mean;
-    const int hard = !(var > 0.0f) | !(var - var == 0.0f);  // sd 0 or not finite: the hard threshold
-    const int far = d * d > 64.0f * var;
-    const float hard_value = d < 0.0f ? 1.0f : 0.0f;
-    const float far_value = d > 0.0f ? 0.0f : 1.0f;
-    z = d / std::sqrt(var);
-    const float value = hard ? hard_value : (far ? far_value : kNeedsTail);
-    return mean == mean ? value : kNaN;
-}
+using detail::kNeedsTail;
+using detail::screened_exceedance;
+constexpr float kNeedsTan = -2.0f;  // a slope near its limit: its tan and then the tail
 
 // The three exceedances of one row: screened in vectorised loops, then the tail (or a tan, for a
 // slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats.
@@ -147,6 +136,13 @@ void GeometricUncertaintyConfig::validate() const {
         throw std::invalid_argument("GeometricUncertaintyConfig.bounds_sigma_factor must be > 0, got " +
                                     std::to_string(bounds_sigma_factor));
     }
+    if (lethal_event != LethalEvent::kFilterWindows && lethal_event != LethalEvent::kDefinition) {
+        throw std::invalid_argument("GeometricUncertaintyConfig.lethal_event is not a LethalEvent");
+    }
+    if (!(step_ground_share > 0.0 && step_ground_share <= 1.0)) {
+        throw std::invalid_argument("GeometricUncertaintyConfig.step_ground_share must lie in (0, 1], got " +
+                                    std::to_string(step_ground_share));
+    }
 }
 
 float exceed_probability(float mean, float sd, float limit) {
@@ -198,16 +194,30 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     // uncertainty).
     const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3};
     const int cols = static_cast<int>(slope.cols());
-    std::vector<float> scratch(3 * static_cast<std::size_t>(cols));
+    const bool definition = config.lethal_event == LethalEvent::kDefinition;
+    const LayerMatrix& elevation = input(map, "elevation");
+    detail::DefinitionLimits definition_limits;
+    definition_limits.h_crit = h_crit;
+    definition_limits.tan_crit = tan_crit;
+    definition_limits.step_scale2 = step_scale2;
+    definition_limits.ground_share = static_cast<float>(config.step_ground_share);
+    definition_limits.run = static_cast<float>(fit_half * res);
+    definition_limits.run2 = static_cast<float>((fit_half * res) * (fit_half * res));
+    definition_limits.half = fit_half;
+    const std::size_t per_column = definition ? detail::kDefinitionScratchPerColumn : 3;
+    std::vector<float> scratch(per_column * static_cast<std::size_t>(cols));
     const auto cell_row = [&](const UncertaintyWindowRow& windows) {
         const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
         const float *s = slope.data() + offset, *r = roughness.data() + offset, *h = step.data() + offset;
         float *ps = p_slope.data() + offset, *pr = p_rough.data() + offset, *ph = p_step.data() + offset;
         exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph, scratch.data());
         combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
+        if (definition) {  // after combine_row: the safe cost and which cells are known stay the filter's
+            detail::definition_row(definition_limits, windows.row, elevation, variance, windows, ps, ph,
+                                   p_lethal.data() + offset, scratch.data());
+        }
     };
-    sweep_uncertainty_windows(variance, lower, upper, input(map, "elevation"), {fit_half, first_half, second_half},
-                              cell_row);
+    sweep_uncertainty_windows(variance, lower, upper, elevation, {fit_half, first_half, second_half}, cell_row);
 }
 
 }  // namespace hybridtrav

@@ -3,7 +3,8 @@
 // Stage A reads input row q once and takes the row-wise maxima of its five fields (upper, -lower,
 // elevation, -elevation over the first window; variance over the fit window). Stage B combines the
 // first window's rows into the two step fields (max upper - min lower, max z - min z) of row t and
-// takes their row-wise maxima over the second window. The output of row s is the column maximum of
+// takes their row-wise maxima over the second window (it keeps the first window's rows as they are
+// too: the wheel-window step of the lethal definition). The output of row s is the column maximum of
 // stage B's rows t in [s - second, s + second] and of stage A's variance rows. Unknown values are
 // -inf inside the sweep (ignored by max) and NaN at the output, as in sliding_extrema.cpp.
 #include "hybridtrav/uncertainty_windows.hpp"
@@ -138,10 +139,11 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
     // Stage A rows are read from min(s - hf, s + h2 - h1) up to max(s + h2 + h1, s + hf): this many slots suffice.
     const int slots_a = 2 * (hf + h1 + h2) + 2, slots_b = 2 * h2 + 2;
     RowRing up(slots_a, cols), neg_low(slots_a, cols), z_max(slots_a, cols), z_neg(slots_a, cols), var(slots_a, cols);
-    RowRing step_up(slots_b, cols), step_z(slots_b, cols);
+    RowRing step_up(slots_b, cols), step_z(slots_b, cols), wheel_up(slots_b, cols), wheel_z(slots_b, cols);
     PaddedLine line(cols, std::max(hf, h1));
     PaddedLine up_line(cols, h2), z_line(cols, h2);
-    std::vector<float> a(static_cast<std::size_t>(cols)), b(a.size()), var_out(a.size()), up_out(a.size()), z_out(a.size());
+    std::vector<float> a(static_cast<std::size_t>(cols)), b(a.size()), var_out(a.size()), up_out(a.size()), z_out(a.size()),
+        wheel_up_out(a.size()), wheel_z_out(a.size());
     const auto row_of = [cols](const LayerMatrix& m, int r) { return m.data() + static_cast<std::size_t>(r) * cols; };
 
     int next_a = 0, next_b = 0;
@@ -172,6 +174,8 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
             column_max(z_neg, t, h1, rows, cols, b.data());
             float* z_values = z_line.values();
             for (int c = 0; c < cols; ++c) z_values[c] = finite_or_lowest(a[c] + b[c]);  // max z - min z
+            std::copy(up_values, up_values + cols, wheel_up.row(t));  // the first window alone
+            std::copy(z_values, z_values + cols, wheel_z.row(t));
             row_max(up_line.window_start(h2), cols, h2, step_up.row(t));
             row_max(z_line.window_start(h2), cols, h2, step_z.row(t));
         }
@@ -185,7 +189,11 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
         to_nan_if_unknown(var_out.data(), cols);
         to_nan_if_unknown(up_out.data(), cols);
         to_nan_if_unknown(z_out.data(), cols);
-        emit(UncertaintyWindowRow{s, var_out.data(), up_out.data(), z_out.data()});
+        std::copy(wheel_up.row(s), wheel_up.row(s) + cols, wheel_up_out.data());
+        std::copy(wheel_z.row(s), wheel_z.row(s) + cols, wheel_z_out.data());
+        to_nan_if_unknown(wheel_up_out.data(), cols);
+        to_nan_if_unknown(wheel_z_out.data(), cols);
+        emit(UncertaintyWindowRow{s, var_out.data(), up_out.data(), z_out.data(), wheel_up_out.data(), wheel_z_out.data()});
     }
 }
 

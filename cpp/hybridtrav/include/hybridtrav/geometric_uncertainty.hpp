@@ -27,6 +27,13 @@
 // combined and the unknown ones count at their full weight in the safe cost.
 // Also written: geometric_safe_cost = w1 min(s / s_crit, 1) + w2 min(r / r_crit, 1) + w3 min(h / h_crit, 1),
 // the cost of the cell when it is not lethal (eq. 4's sum; t_g itself jumps to 1 above a limit).
+//
+// LethalEvent::kDefinition (what the risk fusion wants; docs/lethal.md, docs/risk.md section 2b)
+// rewrites the step, the slope and P_lethal as the project's one definition of lethal has them,
+// in the same Gaussian model (lethal_definition_rows.hpp): the step over the wheel window only,
+// times the share g of such steps that are the ground's; the slope per axis from the gentler
+// one-sided difference; P_lethal = 1 - (1 - P_s)(1 - P_h), roughness not a lethal event. Which
+// cells are known stays t_g's (the filter's terms above), so eq. 5 and the risk know the same cells.
 
 #include <string>
 
@@ -35,9 +42,19 @@
 
 namespace hybridtrav {
 
+/// Which event geometric_lethal_probability is the probability of.
+enum class LethalEvent {
+    kFilterWindows,  ///< any of t_g's three limits exceeded, over t_g's windows
+    kDefinition,     ///< docs/lethal.md's step and slope (see the header comment)
+};
+
 struct GeometricUncertaintyConfig {
     GeometricConfig geometry;          ///< the robot's limits, weights and window radii (as for t_g)
     double bounds_sigma_factor = 2.0;  ///< s of the mapper's bounds: elevation -/+ s sigma
+    LethalEvent lethal_event = LethalEvent::kFilterWindows;
+    /// kDefinition only: g in (0, 1], the share of wheel-window steps over h_crit that are truly the
+    /// ground's (1: all of them; the rest are objects standing on it, priced by their class).
+    double step_ground_share = 1.0;
 
     /// Throws std::invalid_argument naming the first bad field.
     void validate() const;

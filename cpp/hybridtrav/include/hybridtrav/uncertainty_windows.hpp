@@ -6,6 +6,9 @@
 //   var_max    = sliding_max(variance, fit_half)
 //   step_upper = sliding_max(sliding_max(upper, first_half) - sliding_min(lower, first_half), second_half)
 //   step_raw   = sliding_max(sliding_range(elevation, first_half), second_half)
+//   wheel_upper = sliding_max(upper, first_half) - sliding_min(lower, first_half)
+//   wheel_range = sliding_range(elevation, first_half)
+// (the last two are the first window alone: the step of docs/lethal.md's wheel window)
 // (NaN where a window holds no finite value; windows clipped at the grid edge). Why a separate
 // sweep: the six separate passes wrote five 160,000-cell temporaries per call for a 400 x 400 map
 // (memory traffic, and fresh pages for the allocator to fault in on every frame); here every input
@@ -34,6 +37,8 @@ struct UncertaintyWindowRow {
     const float* var_max = nullptr;
     const float* step_upper = nullptr;
     const float* step_raw = nullptr;
+    const float* wheel_upper = nullptr;
+    const float* wheel_range = nullptr;
 };
 
 /// Runs the sweep over matrices of equal size (storage order, as sliding_extrema.hpp) and calls

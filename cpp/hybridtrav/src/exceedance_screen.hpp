@@ -1,0 +1,31 @@
+#pragma once
+// The vectorisable first pass of an exceedance probability P(x > limit), x ~ N(mean, var)
+// (private to the geometric uncertainty's row loops).
+//
+// Most cells of a map are many standard deviations from a limit, or have no spread at all, and need
+// no tail evaluation; the row loops screen them branch-free (selects of int masks, so that GCC
+// vectorises them) and leave only the cells near a limit to a scalar pass of gaussian_upper_tail.
+
+#include <cmath>
+#include <limits>
+
+namespace hybridtrav::detail {
+
+/// Marks a cell whose probability is gaussian_upper_tail(z) of the z the screen wrote.
+inline constexpr float kNeedsTail = -1.0f;
+
+/// The probability, or kNeedsTail where the tail must be evaluated at `z` (= (limit - mean) /
+/// sqrt(var)); var <= 0 or not finite: the hard threshold (mean > limit); more than 8 sd from the
+/// limit: 0 or 1 (Q(8) = 6e-16); NaN mean: NaN.
+inline float screened_exceedance(float mean, float var, float limit, float& z) {
+    const float d = limit - mean;
+    const int hard = !(var > 0.0f) | !(var - var == 0.0f);  // sd 0 or not finite: the hard threshold
+    const int far = d * d > 64.0f * var;
+    const float hard_value = d < 0.0f ? 1.0f : 0.0f;
+    const float far_value = d > 0.0f ? 0.0f : 1.0f;
+    z = d / std::sqrt(var);
+    const float value = hard ? hard_value : (far ? far_value : kNeedsTail);
+    return mean == mean ? value : std::numeric_limits<float>::quiet_NaN();
+}
+
+}  // namespace hybridtrav::detail

@@ -1,0 +1,47 @@
+#pragma once
+// The geometric lethal probability under docs/lethal.md's definition of lethal, one map row at a
+// time (private to geometric_uncertainty.cpp; LethalEvent::kDefinition).
+//
+// Lethal is defined once for the whole project: a lethal class, a step over h_crit within the cell's
+// wheel window, or a slope over s_crit of the ground under the cell. t_g's filter windows (the step's
+// second window, the plane fit) see an obstacle from 3-4 cells away and roughness flags the ground
+// around anything tall; on the training worlds that band held most of the calibration error. Here,
+// in the same Gaussian model as the filter's exceedances:
+//   step:  r1 = max - min of the elevation over the wheel window (NaN where the cell's own elevation
+//          is), u1 = max(upper) - min(lower) over the same window, sd = max(u1 - r1, 0) / (s sqrt 2)
+//          (sqrt(2 v) of the cell's own variance where no bound is known); P_h = g P(r1 > h_crit):
+//          the map's surface includes what stands on the ground, and only a share g of such steps
+//          is the ground's (the rest are trunks and bushes, priced by their class).
+//   slope: per axis the gentler of the two one-sided differences over `half` cells where they
+//          agree in sign, 0 where they disagree, the known one where only one is; each difference
+//          of two heights has variance (v_a + v_b) / run^2; |g| = |(gx, gy)| is taken as Gaussian
+//          with the larger of the two axes' variances. Where an axis has no known side, the
+//          filter's plane-fit exceedance stays.
+//   P_lethal = 1 - (1 - P_s)(1 - P_h) (roughness is not a lethal event), NaN when a term is unknown
+//          unless P_s >= 0.5 or P_h >= g / 2 decides; which cells are known stays the filter's:
+//          unknown where its P_lethal is, its value where this one is unknown.
+
+#include "hybridtrav/grid_map.hpp"
+#include "hybridtrav/uncertainty_windows.hpp"
+
+namespace hybridtrav::detail {
+
+struct DefinitionLimits {
+    float h_crit = 0.2f;        ///< the robot's step limit (m)
+    float tan_crit = 0.5f;      ///< tan of its slope limit
+    float step_scale2 = 0.125f; ///< 1 / (2 s^2), s the bounds' sigma factor
+    float ground_share = 1.0f;  ///< g in (0, 1]
+    float run = 0.4f;           ///< half * resolution (m): the one-sided differences' run
+    float run2 = 0.16f;         ///< run^2 (rounded from the double, not squared in float)
+    int half = 4;               ///< the one-sided differences' span in cells (the plane fit's half-width)
+};
+
+/// Floats of scratch definition_row needs for a row of `cols` cells.
+inline constexpr int kDefinitionScratchPerColumn = 8;
+
+/// Rewrites row `row` of p_slope, p_step and p_lethal (each pointing at that row; on entry the
+/// filter-window values compute_geometric_uncertainty wrote) as the header comment says.
+void definition_row(const DefinitionLimits& limits, int row, const LayerMatrix& elevation, const LayerMatrix& variance,
+                    const UncertaintyWindowRow& windows, float* p_slope, float* p_step, float* p_lethal, float* scratch);
+
+}  // namespace hybridtrav::detail
