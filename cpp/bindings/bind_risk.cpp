@@ -35,13 +35,19 @@ void bind_risk(py::module_& m) {
           "P(x > limit) for x ~ N(mean, sd^2); sd = 0: a hard threshold.");
     m.def("compute_risk", [](GridMap& map, const GridMap& evidence, const std::vector<int>& class_ids,
                              const std::vector<double>& class_costs, const std::vector<double>& prior,
-                             double prior_strength, double cvar_alpha, double semantic_weight, double lethal) {
-        RiskFusionConfig config{class_ids, class_costs, prior, prior_strength, cvar_alpha, semantic_weight, lethal};
+                             double prior_strength, double cvar_alpha, double semantic_weight, double lethal,
+                             const std::vector<double>& slope_bin_edges,
+                             const std::vector<std::vector<double>>& slope_priors,
+                             const std::vector<std::vector<double>>& confusion) {
+        RiskFusionConfig config{class_ids,      class_costs, prior,        prior_strength, cvar_alpha, semantic_weight,
+                                lethal,         slope_bin_edges, slope_priors, confusion};
         py::gil_scoped_release release;
         compute_risk(map, evidence, config);
     }, py::arg("grid_map"), py::arg("evidence"), py::arg("class_ids"), py::arg("class_costs"), py::arg("prior"),
        py::kw_only(), py::arg("prior_strength") = 1.0, py::arg("cvar_alpha") = 0.9, py::arg("semantic_weight") = 0.5,
-       py::arg("lethal") = 1.0,
+       py::arg("lethal") = 1.0, py::arg("slope_bin_edges") = std::vector<double>{},
+       py::arg("slope_priors") = std::vector<std::vector<double>>{},
+       py::arg("confusion") = std::vector<std::vector<double>>{},
        "Write traversable_probability, expected_cost, risk_cost, semantic_expected_cost, semantic_cost_std "
        "(see risk_fusion.hpp).");
 }

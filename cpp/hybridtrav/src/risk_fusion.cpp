@@ -9,6 +9,7 @@
 #include <string>
 
 #include "hybridtrav/class_counts.hpp"
+#include "risk_class_model.hpp"
 #include "risk_prior_cells.hpp"
 
 namespace hybridtrav {
@@ -45,51 +46,7 @@ bool same_storage_order(const GridMap& map, const GridMap& evidence) {
            (map.cols() < 2 || map.storage_offset({0, 1}) == evidence.storage_offset({0, 1}));
 }
 
-// Mass and cost-weighted mass of the non-lethal classes under q: 1 - lethal and mean - lethal when
-// every lethal class costs exactly 1, summed explicitly when lethal classes may cost less.
-struct SafeSums {
-    float mass, cost_sum;
-};
-
-SafeSums safe_sums(const std::vector<float>& q, const std::vector<float>& cost, const std::vector<std::size_t>& safe_order,
-                   float lethal_mass, float mean, bool lethal_below_one) {
-    SafeSums sums{1.0f - lethal_mass, mean - lethal_mass};
-    if (lethal_below_one) {
-        sums = {0.0f, 0.0f};
-        for (std::size_t k : safe_order) {
-            sums.mass += q[k];
-            sums.cost_sum += q[k] * cost[k];
-        }
-    }
-    return sums;
-}
-
 }  // namespace
-
-void RiskFusionConfig::validate() const {
-    const std::size_t k = class_ids.size();
-    require(k > 0, "RiskFusionConfig.class_ids must not be empty");
-    require(class_costs.size() == k && prior.size() == k,
-            "RiskFusionConfig: class_ids, class_costs and prior must have the same length");
-    double sum = 0.0;
-    for (std::size_t i = 0; i < k; ++i) {
-        require(class_costs[i] >= 0.0 && class_costs[i] <= 1.0,
-                "RiskFusionConfig.class_costs must lie in [0, 1], class " + std::to_string(class_ids[i]) + " has " +
-                    std::to_string(class_costs[i]));
-        require(prior[i] >= 0.0 && std::isfinite(prior[i]),
-                "RiskFusionConfig.prior must be finite and >= 0, class " + std::to_string(class_ids[i]) + " has " +
-                    std::to_string(prior[i]));
-        sum += prior[i];
-    }
-    require(std::abs(sum - 1.0) <= 1e-6, "RiskFusionConfig.prior must sum to 1, it sums to " + std::to_string(sum));
-    require(std::isfinite(prior_strength) && prior_strength > 0.0,
-            "RiskFusionConfig.prior_strength must be > 0, got " + std::to_string(prior_strength));
-    require(cvar_alpha > 0.0 && cvar_alpha < 1.0,
-            "RiskFusionConfig.cvar_alpha must lie in (0, 1), got " + std::to_string(cvar_alpha));
-    require(semantic_weight >= 0.0 && semantic_weight <= 1.0,
-            "RiskFusionConfig.semantic_weight must lie in [0, 1], got " + std::to_string(semantic_weight));
-    require(lethal > 0.0 && lethal <= 1.0, "RiskFusionConfig.lethal must lie in (0, 1], got " + std::to_string(lethal));
-}
 
 void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig& config) {
     config.validate();
@@ -119,32 +76,13 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
     float* sem_mean = map.raw_data(kSemanticExpectedCost);
     float* sem_std = map.raw_data(kSemanticCostStd);
 
-    // Non-lethal classes, most expensive first: the CVaR's visiting order after the lethal mass.
-    std::vector<float> cost(k_count), prior(k_count);
-    std::vector<unsigned char> lethal(k_count);  // not vector<bool>: read per class in the cell loop
-    std::vector<std::size_t> safe_order;
-    for (std::size_t k = 0; k < k_count; ++k) {
-        cost[k] = static_cast<float>(config.class_costs[k]);
-        prior[k] = static_cast<float>(config.prior[k]);
-        lethal[k] = config.class_costs[k] >= config.lethal ? 1 : 0;
-        if (!lethal[k]) safe_order.push_back(k);
-    }
-    std::stable_sort(safe_order.begin(), safe_order.end(), [&](std::size_t i, std::size_t j) { return cost[i] > cost[j]; });
-    const auto s0 = static_cast<float>(config.prior_strength);
+    const detail::RiskClassModel classes(config);
     const auto tail = static_cast<float>(1.0 - config.cvar_alpha);
     const auto a = static_cast<float>(config.semantic_weight);
-    const bool lethal_below_one = config.lethal < 1.0;
+    // The ground's slope picks a cell's prior (the pooled one without slope priors).
+    const float* slope = classes.by_slope() ? read(map, "slope", "map (the slope priors read it)") : nullptr;
+    const std::vector<float>& cost = classes.cost();
     std::vector<float> p(k_count);
-    float prior_lethal = 0.0f, prior_mean = 0.0f, prior_second = 0.0f;  // of the prior alone (unseen cells)
-    for (std::size_t k = 0; k < k_count; ++k) {
-        if (lethal[k]) prior_lethal += prior[k];
-        prior_mean += prior[k] * cost[k];
-        prior_second += prior[k] * cost[k] * cost[k];
-    }
-    // What depends on the class distribution alone is the same for every cell the camera never saw
-    // (most of the map): worked out once, with the float operations the cell loop would do.
-    const float prior_std = std::sqrt(std::max(prior_second - prior_mean * prior_mean, 0.0f));
-    const SafeSums prior_safe = safe_sums(prior, cost, safe_order, prior_lethal, prior_mean, lethal_below_one);
 
     // Cell (map storage i, evidence storage j).
     const auto cell = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
@@ -163,25 +101,17 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             traversable[i] = expected[i] = risk[i] = sem_mean[i] = sem_std[i] = kNaN;
             return;
         }
-        float lethal_mass = prior_lethal, mean = prior_mean, std_dev = prior_std;
-        SafeSums sums = prior_safe;
-        const float* q = prior.data();
+        const std::size_t prior_index = slope ? classes.prior_of_slope(slope[i]) : classes.priors() - 1;
+        detail::ClassMoments moments = classes.prior_moments(prior_index);
+        const float* q = classes.prior(prior_index).data();
         if (seen) {
-            const float norm = 1.0f / (total + s0);
-            float second = 0.0f;
-            lethal_mass = mean = 0.0f;
-            for (std::size_t k = 0; k < k_count; ++k) {
-                p[k] = (p[k] + s0 * prior[k]) * norm;
-                if (lethal[k]) lethal_mass += p[k];
-                mean += p[k] * cost[k];
-                second += p[k] * cost[k] * cost[k];
-            }
-            std_dev = std::sqrt(std::max(second - mean * mean, 0.0f));
-            sums = safe_sums(p, cost, safe_order, lethal_mass, mean, lethal_below_one);
+            moments = classes.posterior(p.data(), total, prior_index);
             q = p.data();
         }
-        sem_mean[i] = mean;
-        sem_std[i] = std_dev;
+        const float lethal_mass = moments.lethal_mass;
+        const detail::SafeSums sums = moments.safe;
+        sem_mean[i] = moments.mean;
+        sem_std[i] = moments.std_dev;
         float wa = a, wb = 1.0f - a;
         if (!geo_known) {  // camera only: the class cost alone (eq. 5's use_known)
             pg = 0.0f;
@@ -196,7 +126,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         float tail_cost = taken;
         // mean of the safe atoms: a * sum q_k t_k + b * g * sum q_k over the non-lethal classes
         mean_cost += safe_scale * (wa * sums.cost_sum + wb * gsafe * sums.mass);
-        for (std::size_t k : safe_order) {  // the tail: most expensive safe atoms first
+        for (std::size_t k : classes.safe_order()) {  // the tail: most expensive safe atoms first
             if (taken >= tail) break;
             const float t = std::min(safe_scale * q[k], tail - taken);
             tail_cost += t * (wa * cost[k] + wb * gsafe);
@@ -213,19 +143,10 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             return;
         }
         // Every cell as if unseen (batched, risk_prior_cells.hpp), then the seen ones again.
-        detail::PriorCellModel model;
-        model.semantic_weight = a;
-        model.tail = tail;
-        model.lethal_mass = prior_lethal;
-        model.mean = prior_mean;
-        model.std_dev = prior_std;
-        model.safe_mass = prior_safe.mass;
-        model.safe_cost_sum = prior_safe.cost_sum;
-        for (std::size_t k : safe_order) {
-            model.atom_mass.push_back(prior[k]);
-            model.atom_cost.push_back(a * cost[k]);
-        }
-        detail::prior_cells_risk(model, cells, {elevation, p_geo, safe, traversable, expected, risk, sem_mean, sem_std});
+        std::vector<detail::PriorCellModel> models;
+        for (std::size_t b = 0; b < classes.priors(); ++b) models.push_back(detail::prior_cell_model(classes, b, a, tail));
+        detail::prior_cells_risk(classes, models, cells,
+                                 {elevation, p_geo, safe, slope, traversable, expected, risk, sem_mean, sem_std});
         for (std::ptrdiff_t i = 0; i < cells; ++i) {
             if (seen_total[i] > 0.0f) cell(i, i);
         }

@@ -1,8 +1,9 @@
-// Batched risk of the cells priced by the prior alone (see risk_prior_cells.hpp).
+// Batched risk of the cells priced by a prior alone (see risk_prior_cells.hpp).
 #include "risk_prior_cells.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace hybridtrav::detail {
@@ -14,63 +15,120 @@ constexpr std::ptrdiff_t kBlock = 256;  // cells per batch: the per-cell scratch
 // x - x is 0 exactly for finite x: a quiet isfinite that the vectoriser accepts.
 inline bool finite(float x) { return x - x == 0.0f; }
 
-}  // namespace
+// One block's values under one prior model, before they are written.
+struct BlockValues {
+    float scale[kBlock], lethal[kBlock], geo[kBlock], taken[kBlock], tail_cost[kBlock], mean_cost[kBlock],
+        known_flag[kBlock], risk_value[kBlock];
+};
 
-void prior_cells_risk(const PriorCellModel& m, std::ptrdiff_t n, const PriorCellLayers& io) {
+void block_values(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t count, const PriorCellLayers& io,
+                  BlockValues& v) {
     const float a = m.semantic_weight, b = 1.0f - a, tail = m.tail;
     const float class_part = a * m.safe_cost_sum;  // wa * sum q_k t_k, as the cell loop forms it
-    float scale[kBlock], lethal[kBlock], geo[kBlock], taken[kBlock], tail_cost[kBlock], mean_cost[kBlock], known_flag[kBlock],
-        risk_value[kBlock];
+    const float* pg = io.p_geo + start;
+    const float* gs = io.safe + start;
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        const float g = finite(gs[c]) ? gs[c] : 0.0f;  // only non-finite when pg == 1
+        v.scale[c] = 1.0f - pg[c];
+        v.lethal[c] = pg[c] + v.scale[c] * m.lethal_mass;
+        v.geo[c] = b * g;
+        v.taken[c] = std::min(v.lethal[c], tail);
+        v.tail_cost[c] = v.taken[c];
+    }
+    for (std::size_t k = 0; k < m.atom_mass.size(); ++k) {  // the tail, most expensive atoms first
+        const float mass = m.atom_mass[k], cost = m.atom_cost[k];
+        for (std::ptrdiff_t c = 0; c < count; ++c) {
+            const float t = std::min(v.scale[c] * mass, tail - v.taken[c]);
+            const float used = v.taken[c] < tail ? t : 0.0f;  // past the tail: adds exactly 0
+            v.tail_cost[c] += used * (cost + v.geo[c]);
+            v.taken[c] += used;
+        }
+    }
+    // The outputs, at most two selects per loop: GCC does not vectorise loops with more.
+    const float* z = io.elevation + start;
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        const float g0 = finite(gs[c]) ? gs[c] : 0.0f;
+        v.mean_cost[c] = v.lethal[c] + v.scale[c] * (class_part + b * g0 * m.safe_mass);
+    }
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        // Unseen cells are unknown unless the geometry is (eq. 5's unknown stays unknown).
+        const bool known = finite(z[c]) & finite(pg[c]) & ((pg[c] == 1.0f) | finite(gs[c]));
+        v.known_flag[c] = known ? 1.0f : 0.0f;
+    }
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        v.risk_value[c] = std::min(v.tail_cost[c] / std::max(v.taken[c], 1e-12f), 1.0f);
+    }
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        v.lethal[c] = 1.0f - v.lethal[c];  // now P(traversable)
+        v.mean_cost[c] = std::min(v.mean_cost[c], 1.0f);
+    }
+}
+
+// Writes a block's values; with `bins`, only into the cells of bin `which` (the others keep theirs).
+void write_block(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t count, const PriorCellLayers& io,
+                 BlockValues& v, const unsigned char* bins, unsigned char which) {
+    if (bins != nullptr) {  // a cell of another bin keeps what is in its layers: known_flag 2
+        for (std::ptrdiff_t c = 0; c < count; ++c) v.known_flag[c] = bins[c] == which ? v.known_flag[c] : 2.0f;
+    }
+    const auto write = [&](float* out, const float* value) {
+        for (std::ptrdiff_t c = 0; c < count; ++c) {
+            const float mine = v.known_flag[c] != 0.0f ? value[c] : kNaN;
+            out[start + c] = v.known_flag[c] != 2.0f ? mine : out[start + c];
+        }
+    };
+    const auto constant = [&](float* out, float value) {
+        for (std::ptrdiff_t c = 0; c < count; ++c) {
+            const float mine = v.known_flag[c] != 0.0f ? value : kNaN;
+            out[start + c] = v.known_flag[c] != 2.0f ? mine : out[start + c];
+        }
+    };
+    write(io.traversable, v.lethal);
+    write(io.expected, v.mean_cost);
+    write(io.risk, v.risk_value);
+    constant(io.sem_mean, m.mean);
+    constant(io.sem_std, m.std_dev);
+}
+
+}  // namespace
+
+PriorCellModel prior_cell_model(const RiskClassModel& classes, std::size_t index, float semantic_weight, float tail) {
+    const ClassMoments& moments = classes.prior_moments(index);
+    const std::vector<float>& prior = classes.prior(index);
+    PriorCellModel model;
+    model.semantic_weight = semantic_weight;
+    model.tail = tail;
+    model.lethal_mass = moments.lethal_mass;
+    model.mean = moments.mean;
+    model.std_dev = moments.std_dev;
+    model.safe_mass = moments.safe.mass;
+    model.safe_cost_sum = moments.safe.cost_sum;
+    for (std::size_t k : classes.safe_order()) {
+        model.atom_mass.push_back(prior[k]);
+        model.atom_cost.push_back(semantic_weight * classes.cost()[k]);
+    }
+    return model;
+}
+
+void prior_cells_risk(const RiskClassModel& classes, const std::vector<PriorCellModel>& models, std::ptrdiff_t n,
+                      const PriorCellLayers& io) {
+    BlockValues values;
+    unsigned char bins[kBlock];
     for (std::ptrdiff_t start = 0; start < n; start += kBlock) {
         const std::ptrdiff_t count = std::min(kBlock, n - start);
-        const float* pg = io.p_geo + start;
-        const float* gs = io.safe + start;
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            const float g = finite(gs[c]) ? gs[c] : 0.0f;  // only non-finite when pg == 1
-            scale[c] = 1.0f - pg[c];
-            lethal[c] = pg[c] + scale[c] * m.lethal_mass;
-            geo[c] = b * g;
-            taken[c] = std::min(lethal[c], tail);
-            tail_cost[c] = taken[c];
+        if (!classes.by_slope()) {
+            block_values(models.back(), start, count, io, values);
+            write_block(models.back(), start, count, io, values, nullptr, 0);
+            continue;
         }
-        for (std::size_t k = 0; k < m.atom_mass.size(); ++k) {  // the tail, most expensive atoms first
-            const float mass = m.atom_mass[k], cost = m.atom_cost[k];
-            for (std::ptrdiff_t c = 0; c < count; ++c) {
-                const float t = std::min(scale[c] * mass, tail - taken[c]);
-                const float used = taken[c] < tail ? t : 0.0f;  // past the tail: adds exactly 0
-                tail_cost[c] += used * (cost + geo[c]);
-                taken[c] += used;
-            }
+        classes.priors_of_slopes(io.slope + start, count, bins);
+        std::uint32_t present = 0;
+        for (std::ptrdiff_t c = 0; c < count; ++c) present |= std::uint32_t{1} << bins[c];
+        const bool one_bin = (present & (present - 1)) == 0;
+        for (unsigned char b = 0; b < models.size(); ++b) {
+            if ((present >> b & 1u) == 0) continue;
+            block_values(models[b], start, count, io, values);
+            write_block(models[b], start, count, io, values, one_bin ? nullptr : bins, b);
         }
-        // The outputs, at most two selects per loop: GCC does not vectorise loops with more.
-        const float* z = io.elevation + start;
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            const float g0 = finite(gs[c]) ? gs[c] : 0.0f;
-            mean_cost[c] = lethal[c] + scale[c] * (class_part + b * g0 * m.safe_mass);
-        }
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            // Unseen cells are unknown unless the geometry is (eq. 5's unknown stays unknown).
-            const bool known = finite(z[c]) & finite(pg[c]) & ((pg[c] == 1.0f) | finite(gs[c]));
-            known_flag[c] = known ? 1.0f : 0.0f;
-        }
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            risk_value[c] = std::min(tail_cost[c] / std::max(taken[c], 1e-12f), 1.0f);
-        }
-        const auto write = [&](float* out, const float* value) {
-            for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = known_flag[c] != 0.0f ? value[c] : kNaN;
-        };
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            lethal[c] = 1.0f - lethal[c];  // now P(traversable)
-            mean_cost[c] = std::min(mean_cost[c], 1.0f);
-        }
-        write(io.traversable, lethal);
-        write(io.expected, mean_cost);
-        write(io.risk, risk_value);
-        const auto constant = [&](float* out, float value) {
-            for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = known_flag[c] != 0.0f ? value : kNaN;
-        };
-        constant(io.sem_mean, m.mean);
-        constant(io.sem_std, m.std_dev);
     }
 }
 

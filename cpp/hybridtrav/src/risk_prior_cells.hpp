@@ -1,15 +1,19 @@
 #pragma once
 // The risk layers of cells the camera never saw, in batches (private to risk_fusion.cpp).
 //
-// Such a cell's class distribution is the prior, the same for all of them (most of a map), so
-// only P_g and the safe geometric cost vary. Cell by cell, the CVaR walk over the classes (a loop
-// with an early exit) cost more than all the rest of the fusion; here the cells of a block walk the
-// classes together (classes outer, cells inner), an atom that the tail no longer needs adding
-// exactly 0, so that the loops vectorise. The float operations and their order are those of
-// risk_fusion.cpp's cell loop, so the results are the same bit for bit (tested).
+// Such a cell's class distribution is its prior: the same for all of them (most of a map), or the
+// same for all cells of one slope bin, so only P_g and the safe geometric cost vary. Cell by cell,
+// the CVaR walk over the classes (a loop with an early exit) cost more than all the rest of the
+// fusion; here the cells of a block walk the classes together (classes outer, cells inner), an atom
+// that the tail no longer needs adding exactly 0, so that the loops vectorise. A block whose cells
+// fall in several slope bins is walked once per bin present, each cell keeping its own bin's. The
+// float operations and their order are those of risk_fusion.cpp's cell loop, so the results are the
+// same bit for bit (tested).
 
 #include <cstddef>
 #include <vector>
+
+#include "risk_class_model.hpp"
 
 namespace hybridtrav::detail {
 
@@ -27,6 +31,7 @@ struct PriorCellLayers {
     const float* elevation;
     const float* p_geo;
     const float* safe;
+    const float* slope;  ///< the ground's slope, read only when the classes have slope priors
     float* traversable;
     float* expected;
     float* risk;
@@ -34,7 +39,13 @@ struct PriorCellLayers {
     float* sem_std;
 };
 
-/// Writes the five risk layers of cells [0, n) of `layers` as if none had class counts.
-void prior_cells_risk(const PriorCellModel& model, std::ptrdiff_t n, const PriorCellLayers& layers);
+/// The model of prior `index` of `classes` (risk_class_model.hpp) for CVaR tail `tail` and eq. 5
+/// weight `semantic_weight`.
+PriorCellModel prior_cell_model(const RiskClassModel& classes, std::size_t index, float semantic_weight, float tail);
+
+/// Writes the five risk layers of cells [0, n) of `layers` as if none had class counts; cell i
+/// takes models[classes.prior_of_slope(slope[i])] (models.size() == classes.priors()).
+void prior_cells_risk(const RiskClassModel& classes, const std::vector<PriorCellModel>& models, std::ptrdiff_t n,
+                      const PriorCellLayers& layers);
 
 }  // namespace hybridtrav::detail

@@ -20,6 +20,12 @@
 // 1 - alpha); semantic_expected_cost and semantic_cost_std = mean and spread of t_k under p.
 // The atoms are visited in the order of the class costs, which is the same for every cell (b g is a
 // common offset), so the CVaR costs O(classes) per cell without sorting.
+// Prior by the ground's slope (optional): water is level, so the class frequencies differ by slope;
+// a cell takes the prior of its slope bin (the map's `slope` layer), the pooled `prior` where the
+// slope is unknown. The segmenter's confusion (optional): the network's class scores are not
+// calibrated; with its measured confusion M[j][k] = P(true class k | it says j) the counts are read
+// as c'_k = sum_j c_j M[j][k] (each observation's class probabilities mapped to the true classes';
+// the map is linear, so mapping the decayed sums is the same; M keeps sum c).
 
 #include <string>
 #include <vector>
@@ -36,6 +42,14 @@ struct RiskFusionConfig {
     double cvar_alpha = 0.9;          ///< in (0, 1)
     double semantic_weight = 0.5;     ///< a of eq. 5 (normalised); b = 1 - a
     double lethal = 1.0;              ///< costs >= lethal are lethal, in (0, 1]
+    /// Upper edges (radians, ascending, in (0, pi/2]) of the slope bins but the last; bin b holds
+    /// the slopes in [edges[b - 1], edges[b]). Empty with slope_priors empty: `prior` everywhere.
+    std::vector<double> slope_bin_edges;
+    /// One prior per slope bin (slope_bin_edges.size() + 1 of them), each like `prior`.
+    std::vector<std::vector<double>> slope_priors;
+    /// The segmenter's confusion, class_ids x class_ids, rows = said class, columns = true class,
+    /// each row >= 0 and summing to 1 within 1e-6. Empty: the counts as they are.
+    std::vector<std::vector<double>> confusion;
 
     /// Throws std::invalid_argument naming the first bad field.
     void validate() const;
@@ -47,7 +61,7 @@ inline constexpr const char* kRiskCost = "risk_cost";
 inline constexpr const char* kSemanticExpectedCost = "semantic_expected_cost";
 inline constexpr const char* kSemanticCostStd = "semantic_cost_std";
 
-/// Reads geometric_lethal_probability and geometric_safe_cost from `map`, the count layers
+/// Reads geometric_lethal_probability, geometric_safe_cost (and `slope` with slope priors) from `map`, the count layers
 /// (`semantic_count_<id>`, missing = never seen) from `evidence` (a map of the same geometry and
 /// position, e.g. the projector's own grid; may be `map`), and writes the five layers above into `map`
 /// (only cells with a known elevation in `map` get values). Throws std::invalid_argument for a missing

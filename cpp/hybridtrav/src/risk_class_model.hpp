@@ -1,0 +1,69 @@
+#pragma once
+// The class side of the risk fusion (private to risk_fusion.cpp): the classes' costs, the priors
+// (one per slope bin and the pooled one, or the pooled one alone), the segmenter's confusion, and a
+// seen cell's posterior class distribution p_k = (c'_k + s0 pi_k) / (sum c + s0), c' = c M, with
+// the summaries of it that the CVaR reads (see risk_fusion.hpp).
+
+#include <cstddef>
+#include <vector>
+
+#include "hybridtrav/risk_fusion.hpp"
+
+namespace hybridtrav::detail {
+
+/// Mass and cost-weighted mass of the non-lethal classes.
+struct SafeSums {
+    float mass = 0.0f, cost_sum = 0.0f;
+};
+
+/// What the CVaR reads of a class distribution: its lethal mass, the mean and spread of t_k under
+/// it, and its non-lethal classes' sums.
+struct ClassMoments {
+    float lethal_mass = 0.0f, mean = 0.0f, std_dev = 0.0f;
+    SafeSums safe;
+};
+
+class RiskClassModel {
+public:
+    /// From a validated config.
+    explicit RiskClassModel(const RiskFusionConfig& config);
+
+    std::size_t classes() const { return cost_.size(); }
+    const std::vector<float>& cost() const { return cost_; }
+    /// The non-lethal classes, most expensive first: the CVaR's order after the lethal mass.
+    const std::vector<std::size_t>& safe_order() const { return safe_order_; }
+    /// Number of priors: the slope bins' and the pooled one (last), or the pooled one alone.
+    std::size_t priors() const { return priors_.size(); }
+    const std::vector<float>& prior(std::size_t index) const { return priors_[index]; }
+    const ClassMoments& prior_moments(std::size_t index) const { return prior_moments_[index]; }
+    bool by_slope() const { return !edges_.empty() || priors_.size() > 1; }
+    /// The prior of a cell whose ground has this slope (radians): its bin's; the pooled one where
+    /// the slope is not finite or there are no bins.
+    std::size_t prior_of_slope(float slope) const {
+        if (!by_slope() || !(slope - slope == 0.0f)) return priors_.size() - 1;
+        std::size_t bin = 0;
+        for (float edge : edges_) bin += slope >= edge ? 1 : 0;
+        return bin;
+    }
+    /// prior_of_slope of n slopes at once (a loop per edge, which vectorises).
+    void priors_of_slopes(const float* slope, std::ptrdiff_t n, unsigned char* out) const;
+    /// A seen cell: `p` holds its counts (in class order, unknown read as 0) summing to `total` > 0;
+    /// on return p is the posterior under prior `index`.
+    ClassMoments posterior(float* p, float total, std::size_t index) const;
+
+private:
+    ClassMoments moments(const float* q) const;
+
+    std::vector<float> cost_;
+    std::vector<unsigned char> lethal_;  // not vector<bool>: read per class in the cell loop
+    std::vector<std::size_t> safe_order_;
+    bool lethal_below_one_ = false;
+    float prior_strength_ = 1.0f;
+    std::vector<float> edges_;  // the slope bins' edges as the smallest float >= each
+    std::vector<std::vector<float>> priors_;
+    std::vector<ClassMoments> prior_moments_;
+    std::vector<float> confusion_;  // row-major classes x classes, empty: none
+    mutable std::vector<float> mapped_;
+};
+
+}  // namespace hybridtrav::detail
