@@ -104,13 +104,17 @@ class GeometricTraversability:
         _core.compute_geometric_traversability(grid_map, self._core_config, elevation_layer)
         return grid_map
 
-    def compute_uncertainty(self, grid_map: Any, bounds_sigma_factor: float = 2.0) -> Any:
+    def compute_uncertainty(self, grid_map: Any, bounds_sigma_factor: float = 2.0, *,
+                            lethal_event: str = "filter_windows", step_ground_share: float = 1.0) -> Any:
         """Add the exceedance probabilities of slope, roughness and step, ``geometric_lethal_probability``
         and ``geometric_safe_cost`` (C++ geometric_uncertainty.hpp; docs/risk.md).
 
         Needs ``compute`` first and the mapper's ``variance``, ``lower_bound`` and ``upper_bound``
         layers (KeyError naming a missing one); ``bounds_sigma_factor`` is the mapper's
-        ``bounds.sigma_factor`` (bounds = elevation -/+ s sigma). Returns the same map.
+        ``bounds.sigma_factor`` (bounds = elevation -/+ s sigma). ``lethal_event``: ``filter_windows``
+        (t_g's three limits over t_g's windows) or ``definition`` (docs/lethal.md's wheel-window step,
+        times ``step_ground_share`` in (0, 1], and gentler one-sided slope; what the risk fusion uses).
+        Returns the same map.
         """
         from hybridtrav import _core
         from hybridtrav.layers import LOWER_BOUND, ROUGHNESS, SLOPE, STEP_HEIGHT, UPPER_BOUND, VARIANCE
@@ -123,5 +127,12 @@ class GeometricTraversability:
                                f"first); the map has {list(grid_map.layers)}")
         if not (math.isfinite(bounds_sigma_factor) and bounds_sigma_factor > 0):
             raise ValueError(f"bounds_sigma_factor must be > 0, got {bounds_sigma_factor}")
-        _core.compute_geometric_uncertainty(grid_map, self._core_config, float(bounds_sigma_factor))
+        events = {"filter_windows": _core.LethalEvent.filter_windows, "definition": _core.LethalEvent.definition}
+        if lethal_event not in events:
+            raise ValueError(f"lethal_event must be one of {sorted(events)}, got {lethal_event!r}")
+        if isinstance(step_ground_share, bool) or not (0.0 < float(step_ground_share) <= 1.0):
+            raise ValueError(f"step_ground_share must lie in (0, 1], got {step_ground_share}")
+        _core.compute_geometric_uncertainty(grid_map, self._core_config, float(bounds_sigma_factor),
+                                            lethal_event=events[lethal_event],
+                                            step_ground_share=float(step_ground_share))
         return grid_map

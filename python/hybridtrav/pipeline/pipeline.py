@@ -182,8 +182,7 @@ class Pipeline:
             grid.add_layer(FUSED_COST)
         grid[FUSED_COST] = fuse_costs(grid[SEMANTIC_COST], grid[GEOMETRIC_COST], fusion.alpha, fusion.beta,
                                       one_known=fusion.one_known)
-        if self._risk is not None:  # the risk layers beside eq. 5 (docs/risk.md)
-            self.geometry.compute_uncertainty(grid, self.config.mapper.bounds.sigma_factor)
+        if self._risk is not None:  # the risk layers beside eq. 5 (docs/risk.md; the geometric uncertainty included)
             self._risk.compute(grid, self._projector.evidence if self._projector is not None else None)
         timings["fusion"] = time.perf_counter() - t
         if self.global_map is not None:  # before the next move takes cells out of the window

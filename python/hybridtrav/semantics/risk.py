@@ -3,9 +3,19 @@
 ``RiskFusion(cost_table, prior=None, ...)`` turns the projector's decayed per-class counts (Dirichlet
 pseudo-counts, ``semantic_count_<id>`` layers) and the geometric exceedance probability
 (``GeometricTraversability.compute_uncertainty``) into a per-cell cost distribution and writes its
-summaries; the computation is the C++ core (risk_fusion.hpp). A cell the camera never saw takes the
-class prior: by default the class frequencies of the simulator's training worlds
-(``config/class_prior.yaml``), so a LIDAR-only cell is priced by the chance that it is water or rubble.
+summaries; the computation is the C++ core (geometric_uncertainty.hpp, risk_fusion.hpp), this module
+loads and checks the settings. A cell the camera never saw takes the class prior: by default the class
+frequencies of the simulator's training worlds by ground slope (``config/class_prior.yaml``), so a
+LIDAR-only cell is priced by the chance that it is water or rubble.
+
+**Whose step?** (``STEP_GROUND_SHARE``, the core's ``step_ground_share``.) The map's surface includes
+what stands on the ground, the definition's step is the ground's: a cell beside a tree trunk, or under
+a bush, has a wheel-window range far over h_crit and is not lethal (the trunk's own cells are, by class;
+a bush is costly, not lethal). Geometry alone cannot tell a ledge from an object, so the step term is
+P_step = g * P(range > h_crit), g = the share of cells with P(range > h_crit) >= 0.5 that are truly
+lethal, measured on the calibration training worlds 101-104 (oracle, 40-frame drives: 0.513, 0.538,
+0.464, 0.597; pooled 3054 / 5835 = 0.523; benchmarks/risk_calibration.py). With g above 1 - cvar_alpha
+such a cell still has risk_cost 1 (lethal for the planner); the probability says how often it truly is.
 """
 
 from __future__ import annotations
@@ -22,12 +32,11 @@ from hybridtrav.config.loading import shipped_config
 from hybridtrav.semantics.costs import SemanticCostTable, load_semantic_costs
 
 __all__ = ["RiskFusion", "load_class_prior", "counted_class_ids", "DEFAULT_PRIOR_PATH", "check_cvar_alpha",
-           "load_slope_prior"]
+           "load_slope_prior", "load_confusion", "STEP_GROUND_SHARE"]
 
 DEFAULT_PRIOR_PATH = shipped_config("class_prior.yaml")
 PRIOR_SUM_TOLERANCE = 1e-3
-RISK_OUTPUT_LAYERS = ("traversable_probability", "expected_cost", "risk_cost", "semantic_expected_cost",
-                      "semantic_cost_std")
+STEP_GROUND_SHARE = 0.52
 
 
 def check_cvar_alpha(cvar_alpha: Any) -> float:
@@ -136,20 +145,23 @@ class RiskFusion:
     """The risk layers of a map (see the module docstring and docs/risk.md).
 
     ``cost_table``: a SemanticCostTable, a cost YAML path or None (shipped); ``prior``: see
-    ``load_class_prior``; ``prior_strength``: pseudo-observations the prior is worth (> 0);
+    ``load_class_prior`` (with a ``by_slope`` table each cell takes its slope bin's prior, the pooled
+    one where the slope is unknown); ``prior_strength``: pseudo-observations the prior is worth (> 0);
     ``cvar_alpha`` in (0, 1); ``alpha``, ``beta``: the eq. 5 weights of the non-lethal cost
     (normalised); ``lethal``: costs at or above it are lethal. ``geometry`` (the robot's
-    GeometricConfig; the pipeline passes it) makes ``compute`` first rewrite the geometric lethal
-    probability under docs/lethal.md's definition (``semantics/risk_geometry.py``; ``sigma_factor`` =
-    the mapper's bounds factor); None keeps the core's t_g-shaped exceedances. ``confusion``
-    (``load_confusion``): the segmenter's measured confusion; the counts c are read as c M (each
-    observation's class probabilities mapped to the true classes'), see docs/risk.md.
+    GeometricConfig; the pipeline passes it) makes ``compute`` first write the geometric uncertainty
+    with the lethal event of docs/lethal.md's definition (the core's ``LethalEvent.definition``: the
+    wheel-window step times ``step_ground_share``, the gentler one-sided slope, no roughness;
+    ``sigma_factor`` = the mapper's bounds factor); None: the caller has written the uncertainty
+    layers. ``confusion`` (``load_confusion``): the segmenter's measured confusion; the core reads
+    the counts c as c M (each observation's class probabilities mapped to the true classes').
     """
 
     def __init__(self, cost_table: SemanticCostTable | str | Path | None = None,
                  prior: str | Path | Mapping[str, float] | None = None, *, prior_strength: float = 1.0,
                  cvar_alpha: float = 0.9, alpha: float = 0.5, beta: float = 0.5, lethal: float = 1.0,
-                 geometry: Any = None, sigma_factor: float = 2.0, confusion: Any = None) -> None:
+                 geometry: Any = None, sigma_factor: float = 2.0, confusion: Any = None,
+                 step_ground_share: float = STEP_GROUND_SHARE) -> None:
         if cost_table is None or isinstance(cost_table, (str, Path)):
             cost_table = load_semantic_costs(cost_table)
         self.cost_table = cost_table
@@ -169,78 +181,36 @@ class RiskFusion:
         self.prior_strength = float(prior_strength)
         self.semantic_weight = float(alpha) / float(alpha + beta)
         self.lethal = float(lethal)
-        for name in ("critical_step", "critical_slope", "step_first_radius", "plane_fit_radius"):
-            if geometry is not None and not hasattr(geometry, name):
-                raise TypeError(f"geometry must be a GeometricConfig (with {name}), got {type(geometry).__name__}")
         if not (math.isfinite(sigma_factor) and sigma_factor > 0):
             raise ValueError(f"sigma_factor must be > 0, got {sigma_factor}")
+        if isinstance(step_ground_share, bool) or not (0.0 < float(step_ground_share) <= 1.0):
+            raise ValueError(f"step_ground_share must lie in (0, 1], got {step_ground_share}")
         self.geometry, self.sigma_factor = geometry, float(sigma_factor)
+        self.step_ground_share = float(step_ground_share)
+        self._traversability = None
+        if geometry is not None:
+            from hybridtrav.geometry.traversability import GeometricTraversability
+
+            self._traversability = GeometricTraversability(geometry)  # TypeError for anything but a config
 
     def compute(self, grid_map: Any, evidence: Any = None) -> Any:
-        """Write the risk layers into ``grid_map`` from its geometric uncertainty layers and the count
-        layers of ``evidence`` (the projector's grid, same geometry; default: ``grid_map`` itself)."""
+        """Write the risk layers into ``grid_map`` (after ``GeometricTraversability.compute``; with
+        ``geometry`` the uncertainty layers too) from the count layers of ``evidence`` (the projector's
+        grid, same geometry; default: ``grid_map`` itself). One core call each."""
         from hybridtrav import _core
 
         if not isinstance(grid_map, _core.GridMap):
             raise TypeError(f"grid_map must be a hybridtrav.GridMap, got {type(grid_map).__name__}")
-        if self.geometry is not None:
-            from hybridtrav.semantics.risk_geometry import lethal_probability
-
-            lethal_probability(grid_map, self.geometry, self.sigma_factor)
+        if self._traversability is not None:
+            self._traversability.compute_uncertainty(grid_map, self.sigma_factor, lethal_event="definition",
+                                                     step_ground_share=self.step_ground_share)
         evidence = grid_map if evidence is None else evidence
-        by_slope = self.slope_prior is not None and "slope" in grid_map
-        if self.confusion is None and not by_slope:
-            self._compute(grid_map, evidence, self.prior, self.prior_strength)
-            return grid_map
-        return self._compute_with_counts(grid_map, evidence, by_slope)
-
-    def _compute_with_counts(self, grid_map: Any, evidence: Any, by_slope: bool) -> Any:
-        """The confusion and the per-cell (slope) prior in one core call: counts c M + s0 pi(cell) are
-        written into temporary count layers of ``grid_map`` and the core's own prior gets a negligible
-        weight (1e-9), so p = (c M + s0 pi(cell)) / (sum c + s0) (M keeps row sums: sum c M = sum c).
-        A cell with no class evidence and unknown geometry is set back to NaN (the core would read the
-        pseudo-counts as evidence). Count layers of ``grid_map`` itself are put back as they were."""
-        names = [f"semantic_count_{i}" for i in self.class_ids]
-        own = {n: np.array(grid_map[n]) for n in names if n in grid_map}  # put back afterwards
-        counts = np.stack([np.nan_to_num(np.array(evidence[n], dtype=np.float32), nan=0.0) if n in evidence
-                           else np.zeros(grid_map.shape, np.float32) for n in names])  # (K, rows, cols)
-        seen = counts.sum(axis=0) > 0
-        if self.confusion is not None:  # c'_k = sum_j c_j M[j, k], on the (few) cells with counts
-            counts[:, seen] = self.confusion.T.astype(np.float32) @ counts[:, seen]
-        s0 = np.float32(self.prior_strength)
-        if by_slope:
-            edges, table = self.slope_prior
-            slope = np.array(grid_map["slope"])
-            bins = np.where(np.isfinite(slope), np.digitize(np.nan_to_num(slope), edges), len(table))
-            priors = np.vstack([table, self.prior[None, :]]).astype(np.float32) * s0  # last row: slope unknown
-            for k in range(len(names)):
-                counts[k] += priors[:, k][bins]
-        else:
-            counts += (s0 * self.prior.astype(np.float32))[:, None, None]
-        for k, name in enumerate(names):
-            if name not in grid_map:
-                grid_map.add_layer(name)
-            grid_map[name] = counts[k]
-        try:
-            self._compute(grid_map, grid_map, self.prior, 1e-9)
-        finally:
-            for name in names:
-                if name in own:
-                    grid_map[name] = own[name]
-                else:
-                    grid_map.remove_layer(name)
-        p_geo, safe = np.array(grid_map["geometric_lethal_probability"]), np.array(grid_map["geometric_safe_cost"])
-        unknown = ~seen & ~(np.isfinite(p_geo) & ((p_geo == 1.0) | np.isfinite(safe)))
-        if unknown.any():
-            for name in RISK_OUTPUT_LAYERS:
-                values = np.array(grid_map[name])
-                values[unknown] = np.nan
-                grid_map[name] = values
+        edges, table = ((), [])
+        if self.slope_prior is not None and "slope" in grid_map:
+            edges, table = self.slope_prior[0], self.slope_prior[1].tolist()
+        confusion = self.confusion.tolist() if self.confusion is not None else []
+        _core.compute_risk(grid_map, evidence, self.class_ids, self.class_costs, self.prior.tolist(),
+                           prior_strength=self.prior_strength, cvar_alpha=self.cvar_alpha,
+                           semantic_weight=self.semantic_weight, lethal=self.lethal,
+                           slope_bin_edges=list(edges), slope_priors=table, confusion=confusion)
         return grid_map
-
-    def _compute(self, grid_map: Any, evidence: Any, prior: np.ndarray, prior_strength: float) -> None:
-        from hybridtrav import _core
-
-        _core.compute_risk(grid_map, evidence, self.class_ids, self.class_costs, prior.tolist(),
-                           prior_strength=prior_strength, cvar_alpha=self.cvar_alpha,
-                           semantic_weight=self.semantic_weight, lethal=self.lethal)

@@ -1,5 +1,7 @@
-"""The geometric lethal probability under docs/lethal.md's definition (semantics/risk_geometry.py) and the
-slope-conditioned class prior (semantics/risk.py), against values worked out by hand.
+"""The geometric lethal probability under docs/lethal.md's definition (the core's LethalEvent.definition,
+as RiskFusion runs it) and the slope-conditioned class prior and the segmenter's confusion (the core's
+compute_risk), against values worked out by hand. Each geometric case runs on the core and on the
+Python reference (risk_reference.py, the model the pipeline used to run in Python).
 
 Warthog: h_crit 0.20 m over the 3 x 3 wheel window, s_crit 30 deg over one-sided differences of 4 cells
 (0.4 m) at 0.1 m; bounds = elevation -/+ 2 sigma."""
@@ -13,10 +15,11 @@ import pytest
 
 from hybridtrav import GridMap
 from hybridtrav.config.settings import load_pipeline_config
+from hybridtrav.geometry.traversability import GeometricTraversability
 from hybridtrav.layers import (GEOMETRIC_LETHAL_PROBABILITY, GEOMETRIC_SAFE_COST, RISK_COST,
                                TRAVERSABLE_PROBABILITY, semantic_count_layer)
-from hybridtrav.semantics.risk import RiskFusion, load_slope_prior
-from hybridtrav.semantics.risk_geometry import STEP_GROUND_SHARE, exceed_probability, lethal_probability
+from hybridtrav.semantics.risk import STEP_GROUND_SHARE, RiskFusion, load_slope_prior
+from risk_reference import exceed_probability, lethal_probability
 
 GEOMETRY = load_pipeline_config(None, {"robot": "warthog"}, use_environment=False).robot_preset().geometric
 
@@ -26,63 +29,114 @@ def map_of(elevation: np.ndarray, sigma: float) -> GridMap:
     grid = GridMap(length=(cols * 0.1, rows * 0.1), resolution=0.1, center=(0.0, 0.0))
     assert grid.shape == elevation.shape
     for name, values in (("elevation", elevation), ("variance", np.full(elevation.shape, sigma**2)),
-                         ("upper_bound", elevation + 2 * sigma), ("lower_bound", elevation - 2 * sigma),
-                         ("slope_exceed_probability", np.zeros(elevation.shape))):
+                         ("upper_bound", elevation + 2 * sigma), ("lower_bound", elevation - 2 * sigma)):
         grid.add_layer(name)
         grid[name] = values.astype(np.float32)
+    GeometricTraversability(GEOMETRY).compute(grid)
     return grid
+
+
+def on_core(grid, share):
+    return GeometricTraversability(GEOMETRY).compute_uncertainty(grid, 2.0, lethal_event="definition",
+                                                                 step_ground_share=share)
+
+
+def on_reference(grid, share):
+    GeometricTraversability(GEOMETRY).compute_uncertainty(grid, 2.0)
+    return lethal_probability(grid, GEOMETRY, 2.0, step_ground_share=share)
+
+
+definition = pytest.mark.parametrize("lethal", [on_core, on_reference], ids=["core", "reference"])
 
 
 def layer(grid, name):
     return np.array(grid[name], dtype=np.float64)
 
 
-def test_a_ledge_is_lethal_only_where_the_wheel_window_holds_both_levels():
+def q(z: float) -> float:
+    """P(X > z), X standard normal."""
+    return 0.5 * math.erfc(z / math.sqrt(2.0))
+
+
+@definition
+def test_a_ledge_is_lethal_only_where_the_wheel_window_holds_both_levels(lethal):
     elevation = np.zeros((20, 30))
     elevation[:, 15:] = 0.5  # a 0.5 m ledge between columns 14 and 15
-    grid = lethal_probability(map_of(elevation, 0.001), GEOMETRY, 2.0, step_ground_share=1.0)
+    grid = lethal(map_of(elevation, 0.001), 1.0)
     step, p = layer(grid, "step_exceed_probability")[10], layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[10]
-    np.testing.assert_array_equal(step[12:18], [0, 0, 1, 1, 0, 0])  # the core's 7 x 7 window: columns 11-18
+    np.testing.assert_array_equal(step[12:18], [0, 0, 1, 1, 0, 0])  # t_g's 7 x 7 window would flag 11-18
     # slope: at column 14 the backward difference is 0, the forward one 1.25 -> they disagree -> 0
     np.testing.assert_array_equal(layer(grid, "slope_exceed_probability")[10, 8:22], 0)
     np.testing.assert_array_equal(p[12:18], [0, 0, 1, 1, 0, 0])
     # by default a step is the ground's with the measured share g: the probability is g, not 1
-    shared = lethal_probability(map_of(elevation, 0.001), GEOMETRY, 2.0)
+    shared = lethal(map_of(elevation, 0.001), STEP_GROUND_SHARE)
     np.testing.assert_allclose(layer(shared, GEOMETRIC_LETHAL_PROBABILITY)[10, 12:18],
                                np.array([0, 0, 1, 1, 0, 0]) * STEP_GROUND_SHARE, atol=1e-7)
     assert STEP_GROUND_SHARE == 0.52
 
 
-def test_a_step_below_the_limit_whose_upper_bound_is_above_it():
+@definition
+def test_a_step_below_the_limit_whose_upper_bound_is_above_it(lethal):
     elevation = np.zeros((9, 9))
     elevation[:, 5:] = 0.15  # 0.15 m step, sigma 5 cm: upper bound 0.25 - (-0.10) = 0.35 m
-    grid = lethal_probability(map_of(elevation, 0.05), GEOMETRY, 2.0, step_ground_share=1.0)
+    grid = lethal(map_of(elevation, 0.05), 1.0)
     sd = (0.35 - 0.15) / (2 * math.sqrt(2))  # 0.0707 m
-    expected = 0.5 * math.erfc((0.2 - 0.15) / sd / math.sqrt(2))  # 1 - Phi(0.707) = 0.2398
+    expected = q((0.2 - 0.15) / sd)  # 1 - Phi(0.707) = 0.2398
     assert layer(grid, "step_exceed_probability")[4, 4] == pytest.approx(expected, abs=1e-6)
     assert expected == pytest.approx(0.2398, abs=1e-4)
     # one level in the window: the raw step is 0, its upper bound 0.2 m: P(step > 0.2) = 1 - Phi(2.83)
-    assert layer(grid, "step_exceed_probability")[4, 1] == pytest.approx(0.5 * math.erfc(0.2 / sd / math.sqrt(2)), abs=1e-6)
+    assert layer(grid, "step_exceed_probability")[4, 1] == pytest.approx(q(0.2 / sd), abs=1e-6)
 
 
 @pytest.mark.parametrize("degrees, expected", [(40.0, 1.0), (20.0, 0.0)])
-def test_an_incline_past_the_limit_is_lethal_by_slope(degrees, expected):
+@definition
+def test_an_incline_past_the_limit_is_lethal_by_slope(lethal, degrees, expected):
     rows, cols = 20, 20
     elevation = np.tile(np.arange(cols) * 0.1 * math.tan(math.radians(degrees)), (rows, 1))
-    grid = map_of(elevation, 0.001)
-    grid["slope_exceed_probability"] = np.full((rows, cols), 0.5, np.float32)  # overwritten where known
-    lethal_probability(grid, GEOMETRY, 2.0)
+    grid = lethal(map_of(elevation, 0.001), STEP_GROUND_SHARE)
     # the wheel window spans 0.2 m: a 40 deg incline rises 0.168 m over it (< h_crit), so the slope decides
     assert layer(grid, "slope_exceed_probability")[10, 10] == expected
-    assert layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[10, 10] == expected
+    assert layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[10, 10] == pytest.approx(expected, abs=1e-7)
 
 
-def test_unknown_elevation_stays_unknown():
-    elevation = np.zeros((9, 9))
-    elevation[4, 4] = np.nan
-    grid = lethal_probability(map_of(elevation, 0.01), GEOMETRY, 2.0)
-    assert np.isnan(layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[4, 4])
-    assert layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[4, 5] == 0.0
+@definition
+def test_a_noisy_incline_near_the_limit_combines_slope_and_step(lethal):
+    """25 deg, sigma 5 cm. Slope: each one-sided difference over 0.4 m has variance 2 * 0.0025 / 0.16 =
+    0.03125 (both axes), |g| = tan 25 = 0.46631, sd 0.17678: P_s = Q((tan s_crit - tan 25) / 0.17678) =
+    Q(0.62814) = 0.2649 (the Warthog's s_crit is 0.5236 rad, 30.0001 deg). Step: the wheel window (3 x 3) rises 0.2 tan 25 = 0.09326 m, its bounds 0.2 m
+    more (4 sigma), sd = 0.2 / (2 sqrt 2) = 0.07071: P = Q(1.5096) = 0.06557, times g 0.52 = 0.03410.
+    Roughness (0 here) is not a lethal event: P_lethal = 1 - (1 - 0.2649)(1 - 0.0341) = 0.2899."""
+    elevation = np.tile(np.arange(20) * 0.1 * math.tan(math.radians(25.0)), (20, 1))
+    grid = lethal(map_of(elevation, 0.05), STEP_GROUND_SHARE)
+    t25, t30 = math.tan(math.radians(25.0)), math.tan(GEOMETRY.critical_slope)
+    p_slope = q((t30 - t25) / math.sqrt(2 * 0.05**2 / 0.4**2))
+    p_step = STEP_GROUND_SHARE * q((0.2 - 0.2 * t25) / (0.2 / (2 * math.sqrt(2))))
+    assert (p_slope, p_step) == pytest.approx((0.2649, 0.03410), abs=1e-4)
+    assert layer(grid, "slope_exceed_probability")[10, 10] == pytest.approx(p_slope, abs=1e-6)
+    assert layer(grid, "step_exceed_probability")[10, 10] == pytest.approx(p_step, abs=1e-6)
+    assert layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[10, 10] == pytest.approx(1 - (1 - p_slope) * (1 - p_step), abs=1e-6)
+    assert layer(grid, "roughness_exceed_probability")[10, 10] == 0.0
+
+
+@definition
+def test_unknown_elevation_stays_unknown(lethal):
+    elevation = np.zeros((15, 15))
+    elevation[7, 7] = np.nan
+    grid = lethal(map_of(elevation, 0.01), STEP_GROUND_SHARE)
+    assert np.isnan(layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[7, 7])
+    assert layer(grid, GEOMETRIC_LETHAL_PROBABILITY)[7, 8] == 0.0
+
+
+def test_the_definition_mode_refuses_bad_settings():
+    grid = map_of(np.zeros((9, 9)), 0.01)
+    traversability = GeometricTraversability(GEOMETRY)
+    with pytest.raises(ValueError, match="lethal_event"):
+        traversability.compute_uncertainty(grid, 2.0, lethal_event="sometimes")
+    for share in (0.0, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="step_ground_share"):
+            traversability.compute_uncertainty(grid, 2.0, lethal_event="definition", step_ground_share=share)
+        with pytest.raises(ValueError, match="step_ground_share"):
+            RiskFusion(step_ground_share=share)
 
 
 def test_exceed_probability_hard_threshold_and_tails():

@@ -1,37 +1,27 @@
-"""The geometric lethal probability under the project's one definition of lethal (docs/lethal.md).
+"""The calibration model of the risk fusion in Python: the reference the C++ core is tested against.
 
-``traversable_probability`` claims to be P(the cell is not lethal). Lethal is defined once
-(docs/lethal.md, sim/ground_truth.py): a lethal class, or a **step** over h_crit within the cell's
-*wheel window* (the first step window, 3 x 3 for the Warthog), or a **slope** over s_crit of the
-ground *under* the cell (per axis the gentler of the two one-sided differences over the plane-fit
-half-width; 0 where they disagree). Roughness is not part of it. The exceedances of the C++ core
-(geometric_uncertainty.hpp) are those of the filter's t_g: the step's second window (7 x 7) and the
-9 x 9 plane fit see an obstacle from 3-4 cells away, and roughness flags the ground around anything
-tall, so P_g read about 1 on a band of ground that is truly fine (on the training worlds 101-104 that
-band held two thirds of the cells with P < 0.1, most of the calibration error; docs/risk.md).
+Until session 4 the pipeline ran this code (semantics/risk_geometry.py and RiskFusion._compute_with_counts);
+the core now does all of it (geometric_uncertainty.hpp LethalEvent::kDefinition, risk_fusion.hpp slope
+priors and confusion) and this module is kept only as the acceptance tests' reference, written as
+directly as the model reads (numpy, float64 where it matters), not for speed. docs/risk.md section 2b.
 
-``lethal_probability(grid, geometry, sigma_factor)`` recomputes, in the same Gaussian model as the core:
+``lethal_probability(grid, geometry, sigma_factor, step_ground_share)`` rewrites, after the core's
+filter-window uncertainty (``compute_uncertainty``), in the same Gaussian model as the core:
 
-* ``step_exceed_probability`` (times g, below) from the wheel-window range r1 = max - min of the elevation, its upper
-  bound u1 = max(upper_bound) - min(lower_bound) over the same window, sd = (u1 - r1) / (s sqrt 2)
-  (as the core's; sd = sqrt(2 v) where the bounds are unknown);
+* ``step_exceed_probability`` = g P(r1 > h_crit), r1 = max - min of the elevation over the wheel window
+  (the first step window, 3 x 3 for the Warthog), its upper bound u1 = max(upper_bound) -
+  min(lower_bound) over the same window, sd = (u1 - r1) / (s sqrt 2) (sqrt(2 v) where the bounds are
+  unknown);
 * ``slope_exceed_probability`` from the gentler one-sided gradient (gx, gy); each difference of two
   heights has variance (v_cell + v_other) / run^2; |g| is taken as Gaussian with the larger of the two
   axes' spreads; where neither side of an axis is known the core's plane-fit value is kept;
-* ``geometric_lethal_probability`` = 1 - (1 - P_slope)(1 - P_step); the core's roughness exceedance
-  stays in its layer (and in ``geometric_safe_cost``, the non-lethal cost) but is not a lethal event.
-  Unknown as the core: NaN when a term is unknown unless the known one is >= 0.5 (for the step:
-  its exceedance before g); such a cell keeps the core's value, and a cell the core does not know
-  stays unknown: the known cells are t_g's.
+* ``geometric_lethal_probability`` = 1 - (1 - P_slope)(1 - P_step) (roughness is not a lethal event);
+  NaN when a term is unknown unless the known one is >= 0.5 (the step: before g); such a cell keeps the
+  core's value, and a cell the core does not know stays unknown.
 
-**Whose step?** The map's surface includes what stands on the ground, the definition's step is the
-ground's: a cell beside a tree trunk, or under a bush, has a wheel-window range far over h_crit and
-is not lethal (the trunk's own cells are, by class; a bush is costly, not lethal). Geometry alone
-cannot tell a ledge from an object, so the step term is P_step = g * P(range > h_crit), g =
-``STEP_GROUND_SHARE``: the share of cells with P(range > h_crit) >= 0.5 that are truly lethal, measured
-on the calibration training worlds 101-104 (oracle, 40-frame drives: 0.513, 0.538, 0.464, 0.597;
-pooled 3054 / 5835 = 0.523; benchmarks/risk_calibration.py). With g above 1 - cvar_alpha such a cell
-still has risk_cost 1 (lethal for the planner); the probability says how often it truly is.
+``reference_risk(fusion, grid, evidence)``: the slope prior and the confusion as counts c M + s0 pi(cell)
+written into temporary count layers and one call of the core's plain fusion (prior weight 1e-9).
+``reference_pipeline_risk``: both, as the pipeline used to run them.
 """
 
 from __future__ import annotations
@@ -41,9 +31,10 @@ from typing import Any
 
 import numpy as np
 
-STEP_GROUND_SHARE = 0.52
+from hybridtrav.semantics.risk import STEP_GROUND_SHARE
 
-__all__ = ["STEP_GROUND_SHARE", "exceed_probability", "lethal_probability", "wheel_window_range", "gentler_gradient"]
+RISK_OUTPUT_LAYERS = ("traversable_probability", "expected_cost", "risk_cost", "semantic_expected_cost",
+                      "semantic_cost_std")
 
 
 def _erfc(x: np.ndarray) -> np.ndarray:
@@ -176,3 +167,70 @@ def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0,
             grid.add_layer(name)
         grid[name] = values.astype(np.float32)
     return grid
+
+
+def reference_risk(fusion: Any, grid_map: Any, evidence: Any = None) -> Any:
+    """The risk layers of ``fusion`` (a RiskFusion) with its slope prior and confusion applied in Python:
+    counts c M + s0 pi(cell) are written into temporary count layers of ``grid_map`` and the core's own
+    prior gets a negligible weight (1e-9), so p = (c M + s0 pi(cell)) / (sum c + s0) (M keeps row sums).
+    A cell with no class evidence and unknown geometry is set back to NaN. Count layers of ``grid_map``
+    itself are put back as they were."""
+    from hybridtrav import _core
+
+    evidence = grid_map if evidence is None else evidence
+    by_slope = fusion.slope_prior is not None and "slope" in grid_map
+    names = [f"semantic_count_{i}" for i in fusion.class_ids]
+    own = {n: np.array(grid_map[n]) for n in names if n in grid_map}
+    counts = np.stack([np.nan_to_num(np.array(evidence[n], dtype=np.float32), nan=0.0) if n in evidence
+                       else np.zeros(grid_map.shape, np.float32) for n in names])  # (K, rows, cols)
+    seen = counts.sum(axis=0) > 0
+    if fusion.confusion is not None:  # c'_k = sum_j c_j M[j, k]
+        counts[:, seen] = fusion.confusion.T.astype(np.float32) @ counts[:, seen]
+    s0 = np.float32(fusion.prior_strength)
+    if by_slope:
+        edges, table = fusion.slope_prior
+        slope = np.array(grid_map["slope"])
+        bins = np.where(np.isfinite(slope), np.digitize(np.nan_to_num(slope), edges), len(table))
+        priors = np.vstack([table, fusion.prior[None, :]]).astype(np.float32) * s0  # last row: slope unknown
+        for k in range(len(names)):
+            counts[k] += priors[:, k][bins]
+    else:
+        counts += (s0 * fusion.prior.astype(np.float32))[:, None, None]
+    for k, name in enumerate(names):
+        if name not in grid_map:
+            grid_map.add_layer(name)
+        grid_map[name] = counts[k]
+    # without the projector's total the core reads every cell's counts (the pseudo-counts included)
+    total = np.array(grid_map["semantic_evidence_total"]) if "semantic_evidence_total" in grid_map else None
+    if total is not None:
+        grid_map.remove_layer("semantic_evidence_total")
+    try:
+        _core.compute_risk(grid_map, grid_map, fusion.class_ids, fusion.class_costs, fusion.prior.tolist(),
+                           prior_strength=1e-9, cvar_alpha=fusion.cvar_alpha,
+                           semantic_weight=fusion.semantic_weight, lethal=fusion.lethal)
+    finally:
+        for name in names:
+            if name in own:
+                grid_map[name] = own[name]
+            else:
+                grid_map.remove_layer(name)
+        if total is not None:
+            grid_map.add_layer("semantic_evidence_total")
+            grid_map["semantic_evidence_total"] = total
+    p_geo, safe = np.array(grid_map["geometric_lethal_probability"]), np.array(grid_map["geometric_safe_cost"])
+    unknown = ~seen & ~(np.isfinite(p_geo) & ((p_geo == 1.0) | np.isfinite(safe)))
+    for name in RISK_OUTPUT_LAYERS:
+        values = np.array(grid_map[name])
+        values[unknown] = np.nan
+        grid_map[name] = values
+    return grid_map
+
+
+def reference_pipeline_risk(fusion: Any, grid_map: Any, evidence: Any = None) -> Any:
+    """What the pipeline's risk mode computed before the core did it: the core's filter-window
+    uncertainty, ``lethal_probability`` over it, then ``reference_risk``. ``fusion`` needs ``geometry``."""
+    from hybridtrav.geometry.traversability import GeometricTraversability
+
+    GeometricTraversability(fusion.geometry).compute_uncertainty(grid_map, fusion.sigma_factor)
+    lethal_probability(grid_map, fusion.geometry, fusion.sigma_factor, fusion.step_ground_share)
+    return reference_risk(fusion, grid_map, evidence)
