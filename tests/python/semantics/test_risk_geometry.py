@@ -210,3 +210,26 @@ def test_the_segmenters_confusion_maps_its_counts_to_the_true_classes():
     bad[grass, water] = 0.9
     with pytest.raises(ValueError, match="sum to 1"):
         RiskFusion(confusion=bad)
+
+
+def test_the_core_refuses_bad_slope_priors_and_confusions_naming_the_problem():
+    from hybridtrav import _core
+
+    grid = GridMap(length=(1.0, 1.0), resolution=1.0, center=(0.5, 0.5))
+    for name in ("elevation", GEOMETRIC_LETHAL_PROBABILITY, GEOMETRIC_SAFE_COST, "slope"):
+        grid.add_layer(name, 0.0)
+
+    def risk(**settings):
+        _core.compute_risk(grid, grid, [3, 6], [0.1, 1.0], [0.8, 0.2], **settings)
+
+    with pytest.raises(ValueError, match="1 slope_bin_edges make 2 bins, but there are 1 slope_priors"):
+        risk(slope_bin_edges=[0.1], slope_priors=[[1.0, 0.0]])
+    with pytest.raises(ValueError, match=r"slope_priors\[1\] must sum to 1"):
+        risk(slope_bin_edges=[0.1], slope_priors=[[1.0, 0.0], [0.5, 0.0]])
+    with pytest.raises(ValueError, match="confusion must be 2 x 2"):
+        risk(confusion=[[1.0, 0.0]])
+    with pytest.raises(ValueError, match=r"confusion row 1 \(class 6\) must sum to 1"):
+        risk(confusion=[[1.0, 0.0], [0.3, 0.3]])
+    with pytest.raises(ValueError, match="finite and >= 0"):
+        risk(confusion=[[float("nan"), 1.0], [0.0, 1.0]])
+    risk(slope_bin_edges=[0.1], slope_priors=[[1.0, 0.0], [0.5, 0.5]], confusion=[[1.0, 0.0], [0.0, 1.0]])

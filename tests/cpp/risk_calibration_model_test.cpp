@@ -1,0 +1,267 @@
+// The risk fusion's calibration model in the core, against values worked out by hand: the lethal
+// definition's geometric uncertainty (LethalEvent::kDefinition), the prior per slope bin and the
+// segmenter's confusion (compute_risk), and the errors for bad settings.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <stdexcept>
+#include <string>
+
+#include "hybridtrav/class_counts.hpp"
+#include "hybridtrav/geometric_traversability.hpp"
+#include "hybridtrav/geometric_uncertainty.hpp"
+#include "hybridtrav/risk_fusion.hpp"
+
+namespace hybridtrav {
+namespace {
+
+constexpr double kDeg = 3.14159265358979323846 / 180.0;
+
+double q(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }  // P(X > z), X ~ N(0, 1)
+
+// The Warthog's geometric limits at 0.1 m: h_crit 0.2 m over a 3 x 3 wheel window, s_crit 0.5236 rad
+// over one-sided differences of 4 cells (the 9 x 9 plane fit's half-width).
+GeometricUncertaintyConfig definition(double share) {
+    GeometricUncertaintyConfig config;
+    config.geometry.plane_fit_radius = 0.5;
+    config.lethal_event = LethalEvent::kDefinition;
+    config.step_ground_share = share;
+    return config;
+}
+
+// elevation(r, c) from `height`, sigma everywhere, bounds -/+ 2 sigma; the filter's layers computed.
+template <typename Height>
+GridMap terrain(int rows, int cols, float sigma, Height height, const GeometricConfig& geometry) {
+    GridMap map(Eigen::Vector2d(cols * 0.1, rows * 0.1), 0.1, Eigen::Vector2d(0.0, 0.0));
+    for (const char* name : {"elevation", "variance", "lower_bound", "upper_bound"}) map.add_layer(name);
+    for (int r = 0; r < rows; ++r) {
+        for (int c = 0; c < cols; ++c) {
+            const float z = height(r, c);
+            map.set("elevation", {r, c}, z);
+            map.set("variance", {r, c}, sigma * sigma);
+            map.set("lower_bound", {r, c}, z - 2.0f * sigma);
+            map.set("upper_bound", {r, c}, z + 2.0f * sigma);
+        }
+    }
+    compute_geometric_traversability(map, geometry);
+    return map;
+}
+
+TEST(LethalDefinition, ALedgeIsLethalOnlyWhereTheWheelWindowHoldsBothLevels) {
+    const GeometricUncertaintyConfig config = definition(1.0);
+    GridMap map = terrain(20, 30, 0.001f, [](int, int c) { return c >= 15 ? 0.5f : 0.0f; }, config.geometry);
+    compute_geometric_uncertainty(map, config);
+    for (int c = 10; c < 20; ++c) {  // only columns 14 and 15 hold both levels in their 3 x 3 window
+        const float expected = (c == 14 || c == 15) ? 1.0f : 0.0f;
+        EXPECT_EQ(map.at(kStepExceedProbability, {10, c}), expected) << c;
+        EXPECT_EQ(map.at(kSlopeExceedProbability, {10, c}), 0.0f) << c;  // one-sided differences disagree: level
+        EXPECT_EQ(map.at(kGeometricLethalProbability, {10, c}), expected) << c;
+    }
+    GridMap shared = terrain(20, 30, 0.001f, [](int, int c) { return c >= 15 ? 0.5f : 0.0f; }, config.geometry);
+    compute_geometric_uncertainty(shared, definition(0.52));  // only 52 % of such steps are the ground's
+    EXPECT_FLOAT_EQ(shared.at(kGeometricLethalProbability, {10, 14}), 0.52f);
+}
+
+TEST(LethalDefinition, AStepBelowTheLimitWhoseUpperBoundIsAbove) {
+    const GeometricUncertaintyConfig config = definition(1.0);
+    GridMap map = terrain(9, 9, 0.05f, [](int, int c) { return c >= 5 ? 0.15f : 0.0f; }, config.geometry);
+    compute_geometric_uncertainty(map, config);
+    // range 0.15 m, upper bound 0.25 - (-0.10) = 0.35 m: sd = 0.2 / (2 sqrt 2) = 0.0707, P = Q(0.707) = 0.2398
+    const double sd = 0.2 / (2.0 * std::sqrt(2.0));
+    EXPECT_NEAR(map.at(kStepExceedProbability, {4, 4}), q(0.05 / sd), 1e-6);
+    EXPECT_NEAR(q(0.05 / sd), 0.2398, 1e-4);
+    EXPECT_NEAR(map.at(kStepExceedProbability, {4, 1}), q(0.2 / sd), 1e-6);  // one level: range 0
+}
+
+TEST(LethalDefinition, ANoisyInclineNearTheLimitCombinesSlopeAndStepWithoutRoughness) {
+    // 25 deg, sigma 5 cm. Slope: one-sided differences over 0.4 m, variance 2 * 0.0025 / 0.16 per
+    // axis, |g| = tan 25 = 0.46631: P_s = Q((tan 0.5236 - 0.46631) / 0.17678) = 0.2649. Step: the
+    // wheel window rises 0.2 tan 25 = 0.0933 m, its bounds 4 sigma more: P = Q(1.5096) = 0.0656, times
+    // g = 0.52. P_lethal = 1 - (1 - 0.2649)(1 - 0.0341) = 0.2899.
+    const GeometricUncertaintyConfig config = definition(0.52);
+    const float rise = static_cast<float>(0.1 * std::tan(25.0 * kDeg));
+    GridMap map = terrain(20, 20, 0.05f, [rise](int, int c) { return c * rise; }, config.geometry);
+    compute_geometric_uncertainty(map, config);
+    const double t25 = std::tan(25.0 * kDeg), p_slope = q((std::tan(0.5236) - t25) / std::sqrt(2 * 0.0025 / 0.16));
+    const double p_step = 0.52 * q((0.2 - 0.2 * t25) / (0.2 / (2.0 * std::sqrt(2.0))));
+    EXPECT_NEAR(p_slope, 0.2649, 1e-4);
+    EXPECT_NEAR(p_step, 0.0341, 1e-4);
+    EXPECT_NEAR(map.at(kSlopeExceedProbability, {10, 10}), p_slope, 2e-6);
+    EXPECT_NEAR(map.at(kStepExceedProbability, {10, 10}), p_step, 1e-6);
+    EXPECT_NEAR(map.at(kGeometricLethalProbability, {10, 10}), 1.0 - (1.0 - p_slope) * (1.0 - p_step), 2e-6);
+}
+
+TEST(LethalDefinition, KeepsTheFiltersKnownCellsRoughnessAndSafeCost) {
+    std::mt19937 rng(3);
+    std::normal_distribution<float> noise(0.0f, 0.03f);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    const GeometricUncertaintyConfig config = definition(0.52);
+    const auto height = [&](int r, int c) {
+        return unit(rng) < 0.1f ? NAN : 0.3f * std::sin(c / 7.0f) * std::cos(r / 5.0f) + noise(rng);
+    };
+    GridMap filter = terrain(60, 70, 0.03f, height, config.geometry);
+    GridMap defined = filter;
+    GeometricUncertaintyConfig windows = config;
+    windows.lethal_event = LethalEvent::kFilterWindows;
+    compute_geometric_uncertainty(filter, windows);
+    compute_geometric_uncertainty(defined, config);
+    int differ = 0;
+    for (int r = 0; r < 60; ++r) {
+        for (int c = 0; c < 70; ++c) {
+            const float a = filter.at(kGeometricLethalProbability, {r, c}), b = defined.at(kGeometricLethalProbability, {r, c});
+            EXPECT_EQ(std::isnan(a), std::isnan(b)) << r << "," << c;
+            differ += (a != b && !std::isnan(a)) ? 1 : 0;
+            for (const char* same : {kRoughnessExceedProbability, kGeometricSafeCost}) {
+                const float x = filter.at(same, {r, c}), y = defined.at(same, {r, c});
+                EXPECT_TRUE(x == y || (std::isnan(x) && std::isnan(y))) << same;
+            }
+        }
+    }
+    EXPECT_GT(differ, 100);  // and the event itself is another one
+}
+
+TEST(LethalDefinition, RefusesAGroundShareOutsideZeroToOne) {
+    GeometricUncertaintyConfig config = definition(1.0);
+    GridMap map = terrain(9, 9, 0.01f, [](int, int) { return 0.0f; }, config.geometry);
+    for (double share : {0.0, -0.1, 1.5, static_cast<double>(NAN)}) {
+        config.step_ground_share = share;
+        EXPECT_THROW(compute_geometric_uncertainty(map, config), std::invalid_argument) << share;
+    }
+}
+
+// --- the prior per slope bin and the confusion ----------------------------------------------------
+
+// Cells along x with P_g = 0 and no geometric cost, the given slopes; classes grass (0.1) and water (1).
+GridMap flat_cells(const std::vector<float>& slopes) {
+    GridMap map(Eigen::Vector2d(static_cast<double>(slopes.size()), 1.0), 1.0, Eigen::Vector2d(0.0, 0.0));
+    map.add_layer("elevation", 0.0f);
+    map.add_layer(kGeometricLethalProbability, 0.0f);
+    map.add_layer(kGeometricSafeCost, 0.0f);
+    map.add_layer("slope");
+    for (int c = 0; c < map.cols(); ++c) map.set("slope", {0, c}, slopes[static_cast<std::size_t>(c)]);
+    return map;
+}
+
+RiskFusionConfig grass_water_by_slope() {
+    RiskFusionConfig config;
+    config.class_ids = {3, 6};
+    config.class_costs = {0.1, 1.0};
+    config.prior = {0.8, 0.2};                         // pooled: where the slope is unknown
+    config.slope_bin_edges = {1.0 / 64.0};             // level ground below 0.9 deg (a float edge) ...
+    config.slope_priors = {{0.5, 0.5}, {1.0, 0.0}};    // ... is half water, steeper ground grass
+    return config;
+}
+
+TEST(RiskSlopePrior, EachCellTakesItsSlopeBinsPrior) {
+    GridMap map = flat_cells({0.0f, static_cast<float>(5.0 * kDeg), NAN, 1.0f / 64.0f});
+    compute_risk(map, map, grass_water_by_slope());
+    // unseen: P(traversable) = the bin's grass share; risk_cost 1 where water >= 1 - alpha = 0.1,
+    // else the grass atom a * 0.1 = 0.05; an edge belongs to the bin above it (as np.digitize)
+    const float traversable[] = {0.5f, 1.0f, 0.8f, 1.0f}, risk[] = {1.0f, 0.05f, 1.0f, 0.05f};
+    for (int c = 0; c < 4; ++c) {
+        EXPECT_NEAR(map.at(kTraversableProbability, {0, c}), traversable[c], 1e-6f) << c;
+        EXPECT_NEAR(map.at(kRiskCost, {0, c}), risk[c], 1e-6f) << c;
+    }
+    map.add_layer(class_count_layer(3), 1.0f);  // seen once as grass: p = (1 + pi) / 2
+    compute_risk(map, map, grass_water_by_slope());
+    EXPECT_NEAR(map.at(kTraversableProbability, {0, 0}), 0.75f, 1e-6f);  // water (0 + 0.5) / 2
+    EXPECT_NEAR(map.at(kTraversableProbability, {0, 1}), 1.0f, 1e-6f);
+    EXPECT_NEAR(map.at(kTraversableProbability, {0, 2}), 0.9f, 1e-6f);   // water (0 + 0.2) / 2
+}
+
+TEST(RiskSlopePrior, BatchedUnseenCellsEqualTheCellByCellPathBitForBit) {
+    // With the projector's total the unseen cells are priced in batches (several bins per block);
+    // without it every cell goes through the per-cell path: the layers must be the same bits.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<float> slopes(1000);
+    for (float& s : slopes) s = unit(rng) < 0.1f ? NAN : static_cast<float>(unit(rng) * 4.0 * kDeg);
+    GridMap batched = flat_cells(slopes);
+    for (int c = 0; c < batched.cols(); ++c) {
+        batched.set(kGeometricLethalProbability, {0, c}, unit(rng) < 0.05f ? NAN : 0.2f * unit(rng));
+        batched.set(kGeometricSafeCost, {0, c}, unit(rng));
+    }
+    GridMap cell_by_cell = batched;
+    GridMap evidence = batched;
+    evidence.add_layer("semantic_evidence_total", 0.0f);
+    compute_risk(batched, evidence, grass_water_by_slope());
+    compute_risk(cell_by_cell, cell_by_cell, grass_water_by_slope());
+    for (const char* name : {kTraversableProbability, kExpectedCost, kRiskCost, kSemanticExpectedCost, kSemanticCostStd}) {
+        for (int c = 0; c < batched.cols(); ++c) {
+            const float a = batched.at(name, {0, c}), b = cell_by_cell.at(name, {0, c});
+            EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << name << " " << c << ": " << a << " vs " << b;
+        }
+    }
+}
+
+TEST(RiskConfusion, CountsAreReadAsTheTrueClasses) {
+    // The network's "grass" is water half of the time: a cell seen once as grass, prior all grass,
+    // p(water) = (0.5 + 0) / (1 + 1) = 0.25; expected cost 0.25 + 0.75 * a * 0.1 = 0.2875.
+    GridMap map = flat_cells({static_cast<float>(5.0 * kDeg)});
+    map.add_layer(class_count_layer(3), 1.0f);
+    RiskFusionConfig config;
+    config.class_ids = {3, 6};
+    config.class_costs = {0.1, 1.0};
+    config.prior = {1.0, 0.0};
+    config.confusion = {{0.5, 0.5}, {0.0, 1.0}};
+    compute_risk(map, map, config);
+    EXPECT_NEAR(map.at(kTraversableProbability, {0, 0}), 0.75f, 1e-6f);
+    EXPECT_NEAR(map.at(kExpectedCost, {0, 0}), 0.2875f, 1e-6f);
+    EXPECT_FLOAT_EQ(map.at(kRiskCost, {0, 0}), 1.0f);
+    config.confusion.clear();  // without it the cell is grass for sure
+    compute_risk(map, map, config);
+    EXPECT_NEAR(map.at(kTraversableProbability, {0, 0}), 1.0f, 1e-6f);
+}
+
+// The message of the std::invalid_argument that `config` raises (empty: none).
+std::string refusal(const RiskFusionConfig& config, GridMap map = flat_cells({0.0f})) {
+    try {
+        compute_risk(map, map, config);
+    } catch (const std::invalid_argument& error) {
+        return error.what();
+    }
+    return "";
+}
+
+TEST(RiskCalibrationModel, BadSettingsAreRefusedNamingTheProblem) {
+    const auto expect_refused = [](const RiskFusionConfig& config, const char* words) {
+        const std::string message = refusal(config);
+        EXPECT_NE(message.find(words), std::string::npos) << "expected '" << words << "' in: '" << message << "'";
+    };
+    RiskFusionConfig c = grass_water_by_slope();
+    c.slope_priors.push_back({1.0, 0.0});
+    expect_refused(c, "1 slope_bin_edges make 2 bins, but there are 3 slope_priors");
+    c = grass_water_by_slope();
+    c.slope_priors[1] = {0.7, 0.0};
+    expect_refused(c, "slope_priors[1] must sum to 1");
+    c = grass_water_by_slope();
+    c.slope_priors[0] = {0.5};
+    expect_refused(c, "slope_priors[0] must have one value per class");
+    c = grass_water_by_slope();
+    c.slope_bin_edges = {2.0};
+    expect_refused(c, "slope_bin_edges must lie in (0, pi/2]");
+    c = grass_water_by_slope();
+    c.slope_bin_edges = {0.2, 0.1};
+    c.slope_priors.push_back({1.0, 0.0});
+    expect_refused(c, "ascending");
+    c = grass_water_by_slope();
+    c.confusion = {{1.0, 0.0}};
+    expect_refused(c, "confusion must be 2 x 2");
+    c.confusion = {{1.0, 0.0}, {1.0}};
+    expect_refused(c, "confusion row 1 (class 6) must have 2 entries");
+    c.confusion = {{0.6, 0.6}, {0.0, 1.0}};
+    expect_refused(c, "confusion row 0 (class 3) must sum to 1, it sums to 1.2");
+    c.confusion = {{static_cast<double>(NAN), 1.0}, {0.0, 1.0}};
+    expect_refused(c, "confusion row 0 (class 3) must be finite and >= 0");
+    c.confusion = {{-0.5, 1.5}, {0.0, 1.0}};
+    expect_refused(c, "must be finite and >= 0");
+    GridMap no_slope(Eigen::Vector2d(1.0, 1.0), 1.0, Eigen::Vector2d(0.0, 0.0));
+    for (const char* name : {"elevation", kGeometricLethalProbability, kGeometricSafeCost}) no_slope.add_layer(name, 0.0f);
+    EXPECT_NE(refusal(grass_water_by_slope(), no_slope).find("'slope'"), std::string::npos);
+    EXPECT_EQ(refusal(grass_water_by_slope()), "");  // and the good one passes
+}
+
+}  // namespace
+}  // namespace hybridtrav
