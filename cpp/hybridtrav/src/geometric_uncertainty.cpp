@@ -46,6 +46,10 @@ inline float exceed_from_variance(float mean, float var, float limit) {
 // them in registers (through references every store could alias them, as far as the compiler knows).
 struct Limits {
     float inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3;
+    // LethalEvent::kDefinition replaces the filter's step exceedance: its tail is evaluated only where
+    // it may decide (P >= 0.5, z <= kDecidingZ); elsewhere p_step keeps kNeedsTail and its z, for the
+    // few cells where the definition falls back on the filter's value (lethal_definition_rows.hpp).
+    int defer_step_tails;
 };
 
 using detail::kNeedsTail;
@@ -83,7 +87,9 @@ void exceedance_row(const Limits l, int cols, const float* __restrict slope, con
     for (int c = 0; c < cols; ++c) {
         if (p_slope[c] == kNeedsTan) p_slope[c] = exceed_from_variance(std::tan(slope[c]), var_g[c], l.tan_crit);
         if (p_rough[c] == kNeedsTail) p_rough[c] = gaussian_upper_tail(z_rough[c]);
-        if (p_step[c] == kNeedsTail) p_step[c] = gaussian_upper_tail(z_step[c]);
+        if (p_step[c] == kNeedsTail && !(l.defer_step_tails && z_step[c] > detail::kDecidingZ)) {
+            p_step[c] = gaussian_upper_tail(z_step[c]);
+        }
     }
 }
 
@@ -192,9 +198,9 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     // step's windows over the bounds and, for the spread, over the elevation itself, i.e. the step
     // before its n_crit correction, so that the correction, which lowers the step, is not read as
     // uncertainty).
-    const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3};
-    const int cols = static_cast<int>(slope.cols());
     const bool definition = config.lethal_event == LethalEvent::kDefinition;
+    const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3, definition ? 1 : 0};
+    const int cols = static_cast<int>(slope.cols());
     const LayerMatrix& elevation = input(map, "elevation");
     detail::DefinitionLimits definition_limits;
     definition_limits.h_crit = h_crit;
@@ -204,7 +210,7 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     definition_limits.run = static_cast<float>(fit_half * res);
     definition_limits.run2 = static_cast<float>((fit_half * res) * (fit_half * res));
     definition_limits.half = fit_half;
-    const std::size_t per_column = definition ? detail::kDefinitionScratchPerColumn : 3;
+    const std::size_t per_column = 3 + (definition ? detail::kDefinitionScratchPerColumn : 0);
     std::vector<float> scratch(per_column * static_cast<std::size_t>(cols));
     const auto cell_row = [&](const UncertaintyWindowRow& windows) {
         const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
@@ -213,8 +219,9 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
         exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph, scratch.data());
         combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
         if (definition) {  // after combine_row: the safe cost and which cells are known stay the filter's
-            detail::definition_row(definition_limits, windows.row, elevation, variance, windows, ps, ph,
-                                   p_lethal.data() + offset, scratch.data());
+            // (exceedance_row left the filter step's z in scratch[2 cols, 3 cols); combine_row used less)
+            const detail::DefinitionRow io{windows.row, &windows, pr, scratch.data() + 2 * cols, ps, ph, p_lethal.data() + offset};
+            detail::definition_row(definition_limits, elevation, variance, io, scratch.data() + 3 * cols);
         }
     };
     sweep_uncertainty_windows(variance, lower, upper, elevation, {fit_half, first_half, second_half}, cell_row);

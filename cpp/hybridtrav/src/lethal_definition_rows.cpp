@@ -23,93 +23,176 @@ constexpr float kFloatMax = std::numeric_limits<float>::max();
 // the largest float.
 inline float clean_variance(float v) { return v > 0.0f ? std::min(v, kFloatMax) : 0.0f; }
 
-// The gentler of a forward difference f and a backward difference b (slopes, m/m) and the variance
-// of the chosen one: where they agree in sign the smaller in size (the backward one on a tie), 0
-// where they disagree (a ridge or a trough: the ground under the cell is level), the known one
-// where only one is (NaN where neither).
-inline void gentler(float f, float b, float vf, float vb, float& g, float& v) {
-    const int f_unknown = f != f, b_unknown = b != b;
-    const int use_forward = std::fabs(f) < std::fabs(b);
-    const float agreed = use_forward ? f : b;
-    const float both = f * b > 0.0f ? agreed : 0.0f;
-    const float both_var = use_forward ? vf : vb;
-    g = f_unknown ? b : (b_unknown ? f : both);
-    v = f_unknown ? vb : (b_unknown ? vf : both_var);
+// The gentler of forward differences f and backward differences b (slopes, m/m) and the variance of
+// the chosen one, per cell: where they agree in sign the smaller in size (the backward one on a tie),
+// 0 where they disagree (a ridge or a trough: the ground under the cell is level), the known one
+// where only one is (NaN where neither). At most two selects per loop, so that GCC vectorises them.
+void gentler(int cols, const float* __restrict f, const float* __restrict b, const float* __restrict vf,
+             const float* __restrict vb, float* __restrict g, float* __restrict v) {
+    // (each value loaded into a local first: a select between two array elements reads to GCC as a
+    // conditional load, which it does not vectorise)
+    for (int c = 0; c < cols; ++c) {
+        const float fc = f[c], bc = b[c];
+        g[c] = std::fabs(fc) < std::fabs(bc) ? fc : bc;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float fc = f[c], bc = b[c], vfc = vf[c], vbc = vb[c];
+        v[c] = std::fabs(fc) < std::fabs(bc) ? vfc : vbc;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float fc = f[c], bc = b[c], gc = g[c];
+        g[c] = fc * bc > 0.0f ? gc : 0.0f;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float fc = f[c], bc = b[c], gc = g[c];
+        g[c] = fc != fc ? bc : gc;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float fc = f[c], vbc = vb[c], vc = v[c];
+        v[c] = fc != fc ? vbc : vc;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float fc = f[c], bc = b[c], gc = g[c];
+        g[c] = (bc != bc) & (fc == fc) ? fc : gc;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float fc = f[c], bc = b[c], vfc = vf[c], vc = v[c];
+        v[c] = (bc != bc) & (fc == fc) ? vfc : vc;
+    }
+}
+
+// The filter's P_lethal of one cell, as combine_row (geometric_uncertainty.cpp) forms it, with its
+// step tail evaluated if it was deferred.
+float filter_lethal(float p_slope, float p_rough, float p_step, float z_step) {
+    if (p_step == kNeedsTail) p_step = gaussian_upper_tail(z_step);
+    const float ks = p_slope == p_slope ? p_slope : 0.0f, kr = p_rough == p_rough ? p_rough : 0.0f;
+    const float kh = p_step == p_step ? p_step : 0.0f;
+    return 1.0f - (1.0f - ks) * (1.0f - kr) * (1.0f - kh);
 }
 
 }  // namespace
 
-void definition_row(const DefinitionLimits& l, int row, const LayerMatrix& elevation, const LayerMatrix& variance,
-                    const UncertaintyWindowRow& windows, float* __restrict p_slope, float* __restrict p_step,
-                    float* __restrict p_lethal, float* __restrict scratch) {
+// (the limits by value: through a reference every store in the row loops could alias them, and GCC
+// would reload them instead of vectorising)
+void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, const LayerMatrix& variance,
+                    const DefinitionRow& io, float* scratch) {
     const int rows = static_cast<int>(elevation.rows()), cols = static_cast<int>(elevation.cols());
-    const int h = l.half;
+    const int h = l.half, row = io.row;
+    const float run = l.run, run2 = l.run2;
     const auto row_of = [cols](const LayerMatrix& m, int r) { return m.data() + static_cast<std::size_t>(r) * cols; };
     const float* __restrict z = row_of(elevation, row);
     const float* __restrict v = row_of(variance, row);
-    float* __restrict forward = scratch;
-    float* __restrict backward = scratch + cols;
-    float* __restrict gx = scratch + 2 * static_cast<std::ptrdiff_t>(cols);
-    float* __restrict vx = scratch + 3 * static_cast<std::ptrdiff_t>(cols);
-    float* __restrict gy = scratch + 4 * static_cast<std::ptrdiff_t>(cols);
-    float* __restrict vy = scratch + 5 * static_cast<std::ptrdiff_t>(cols);
-    float* __restrict z_slope = scratch + 6 * static_cast<std::ptrdiff_t>(cols);
-    float* __restrict z_step = scratch + 7 * static_cast<std::ptrdiff_t>(cols);
+    const auto take = [&](int i) { return scratch + static_cast<std::ptrdiff_t>(i) * cols; };
+    float *__restrict f = take(0), *__restrict b = take(1), *__restrict vf = take(2), *__restrict vb = take(3);
+    float *__restrict gx = take(4), *__restrict vx = take(5), *__restrict gy = take(6), *__restrict vy = take(7);
+    float *__restrict z_slope = take(8), *__restrict z_step = take(9), *__restrict own = take(10);
+    float *__restrict old_slope = take(11), *__restrict old_step = take(12);
+    float* __restrict p_slope = io.p_slope;
+    float* __restrict p_step = io.p_step;
+    float* __restrict p_lethal = io.p_lethal;
+    std::copy(p_slope, p_slope + cols, old_slope);
+    std::copy(p_step, p_step + cols, old_step);
+    for (int c = 0; c < cols; ++c) own[c] = clean_variance(v[c]);
 
     // x (along the row): differences over h columns; beyond the row's ends unknown.
-    const int inner = std::max(cols - h, 0);
-    for (int c = 0; c < inner; ++c) forward[c] = (z[c + h] - z[c]) / l.run;
-    for (int c = inner; c < cols; ++c) forward[c] = kNaN;
-    for (int c = 0; c < std::min(h, cols); ++c) backward[c] = kNaN;
-    for (int c = h; c < cols; ++c) backward[c] = (z[c] - z[c - h]) / l.run;
-    for (int c = 0; c < cols; ++c) {
-        const float own = clean_variance(v[c]);
-        const float vf = c + h < cols ? (own + clean_variance(v[std::min(c + h, cols - 1)])) / l.run2 : kNaN;
-        const float vb = c - h >= 0 ? (own + clean_variance(v[std::max(c - h, 0)])) / l.run2 : kNaN;
-        gentler(forward[c], backward[c], vf, vb, gx[c], vx[c]);
+    const int inner = std::max(cols - h, 0), edge = std::min(h, cols);
+    for (int c = 0; c < inner; ++c) {
+        f[c] = (z[c + h] - z[c]) / run;
+        vf[c] = (own[c] + own[c + h]) / run2;
     }
+    std::fill(f + inner, f + cols, kNaN);
+    std::fill(vf + inner, vf + cols, kNaN);
+    std::fill(b, b + edge, kNaN);
+    std::fill(vb, vb + edge, kNaN);
+    for (int c = h; c < cols; ++c) {
+        b[c] = (z[c] - z[c - h]) / run;
+        vb[c] = (own[c] + own[c - h]) / run2;
+    }
+    gentler(cols, f, b, vf, vb, gx, vx);
     // y (across the rows): the rows h above and below, when they exist.
-    const float* up = row - h >= 0 ? row_of(elevation, row - h) : nullptr;
-    const float* down = row + h < rows ? row_of(elevation, row + h) : nullptr;
-    const float* v_up = up ? row_of(variance, row - h) : nullptr;
-    const float* v_down = down ? row_of(variance, row + h) : nullptr;
-    for (int c = 0; c < cols; ++c) {
-        const float own = clean_variance(v[c]);
-        const float f = down ? (down[c] - z[c]) / l.run : kNaN;
-        const float b = up ? (z[c] - up[c]) / l.run : kNaN;
-        const float vf = down ? (own + clean_variance(v_down[c])) / l.run2 : kNaN;
-        const float vb = up ? (own + clean_variance(v_up[c])) / l.run2 : kNaN;
-        gentler(f, b, vf, vb, gy[c], vy[c]);
+    if (row + h < rows) {
+        const float *__restrict down = row_of(elevation, row + h), *__restrict v_down = row_of(variance, row + h);
+        for (int c = 0; c < cols; ++c) {
+            f[c] = (down[c] - z[c]) / run;
+            vf[c] = (own[c] + clean_variance(v_down[c])) / run2;
+        }
+    } else {
+        std::fill(f, f + cols, kNaN);
+        std::fill(vf, vf + cols, kNaN);
     }
-    // |g| against tan(s_crit), with the larger axis variance (fmax: an axis beyond the map's edge
-    // has none); an axis without a known side leaves the filter's plane-fit value (already in p_slope).
+    if (row - h >= 0) {
+        const float *__restrict up = row_of(elevation, row - h), *__restrict v_up = row_of(variance, row - h);
+        for (int c = 0; c < cols; ++c) {
+            b[c] = (z[c] - up[c]) / run;
+            vb[c] = (own[c] + clean_variance(v_up[c])) / run2;
+        }
+    } else {
+        std::fill(b, b + cols, kNaN);
+        std::fill(vb, vb + cols, kNaN);
+    }
+    gentler(cols, f, b, vf, vb, gy, vy);
+
+    // |g| against tan(s_crit), with the larger axis variance (an axis with none known counts as -1:
+    // the other's); where the gradient is unknown the filter's plane-fit value stays.
     for (int c = 0; c < cols; ++c) {
-        const float mean = std::sqrt(gx[c] * gx[c] + gy[c] * gy[c]);
-        const float p = screened_exceedance(mean, std::fmax(vx[c], vy[c]), l.tan_crit, z_slope[c]);
-        const float filter = z[c] - z[c] == 0.0f ? p_slope[c] : kNaN;
+        const float x = vx[c], y = vy[c];
+        const float a = x == x ? x : -1.0f, d = y == y ? y : -1.0f;
+        vx[c] = std::max(a, d);
+    }
+    for (int c = 0; c < cols; ++c) gx[c] = std::sqrt(gx[c] * gx[c] + gy[c] * gy[c]);
+    for (int c = 0; c < cols; ++c) gy[c] = screened_exceedance(gx[c], vx[c], l.tan_crit, z_slope[c]);
+    for (int c = 0; c < cols; ++c) {
+        const float zc = z[c], old = old_slope[c], p = gy[c];
+        const float filter = zc - zc == 0.0f ? old : kNaN;
         p_slope[c] = p == p ? p : filter;
     }
     // The wheel window's step (NaN where the cell's own elevation is unknown).
+    float* __restrict range = f;
+    float* __restrict var = b;
+    const float* __restrict wheel_range = io.windows->wheel_range;
+    const float* __restrict wheel_upper = io.windows->wheel_upper;
     for (int c = 0; c < cols; ++c) {
-        const float range = z[c] - z[c] == 0.0f ? windows.wheel_range[c] : kNaN;
-        const float spread = windows.wheel_upper[c] - range;
-        const float from_bounds = spread < 0.0f ? 0.0f : spread * spread * l.step_scale2;
-        const float var = spread - spread == 0.0f ? from_bounds : 2.0f * clean_variance(v[c]);
-        p_step[c] = screened_exceedance(range, var, l.h_crit, z_step[c]);
+        const float zc = z[c], r = wheel_range[c];
+        range[c] = zc - zc == 0.0f ? r : kNaN;
     }
+    for (int c = 0; c < cols; ++c) {
+        const float spread = wheel_upper[c] - range[c];
+        var[c] = spread < 0.0f ? 0.0f : spread * spread * l.step_scale2;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float spread = wheel_upper[c] - range[c], o = own[c], from_bounds = var[c];
+        var[c] = spread - spread == 0.0f ? from_bounds : 2.0f * o;
+    }
+    for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(range[c], var[c], l.h_crit, z_step[c]);
     for (int c = 0; c < cols; ++c) {  // the cells near a limit
         if (p_slope[c] == kNeedsTail) p_slope[c] = gaussian_upper_tail(z_slope[c]);
         if (p_step[c] == kNeedsTail) p_step[c] = gaussian_upper_tail(z_step[c]);
     }
     for (int c = 0; c < cols; ++c) p_step[c] = l.ground_share * p_step[c];
+
+    // P_lethal = 1 - (1 - P_s)(1 - P_h); unknown here: the filter's value; unknown there: NaN.
     const float step_decides = 0.5f * l.ground_share;
+    float* __restrict combined = gx;
+    float* __restrict known = gy;
     for (int c = 0; c < cols; ++c) {
-        const float ps = p_slope[c], ph = p_step[c], filter = p_lethal[c];
+        const float ps = p_slope[c], ph = p_step[c];
         const float ks = ps == ps ? ps : 0.0f, kh = ph == ph ? ph : 0.0f;
-        const float combined = 1.0f - (1.0f - ks) * (1.0f - kh);
-        const int known = ((ps == ps) & (ph == ph)) | (ps >= 0.5f) | (ph >= step_decides);
-        const float definition = known ? combined : filter;  // unknown here: the filter's value
-        p_lethal[c] = filter == filter ? definition : kNaN;
+        combined[c] = 1.0f - (1.0f - ks) * (1.0f - kh);
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float ps = p_slope[c], ph = p_step[c];
+        const int decided = ((ps == ps) & (ph == ph)) | (ps >= 0.5f) | (ph >= step_decides);
+        known[c] = decided ? 1.0f : 0.0f;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float filter = p_lethal[c], k = known[c], value_if_known = combined[c];
+        const float value = k != 0.0f ? value_if_known : filter;
+        p_lethal[c] = filter == filter ? value : kNaN;
+    }
+    for (int c = 0; c < cols; ++c) {  // rare: the filter's value, with its step tail if it was deferred
+        if (known[c] == 0.0f && p_lethal[c] == p_lethal[c]) {
+            p_lethal[c] = filter_lethal(old_slope[c], io.p_rough[c], old_step[c], io.z_filter_step[c]);
+        }
     }
 }
 

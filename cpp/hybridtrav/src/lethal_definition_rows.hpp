@@ -36,12 +36,27 @@ struct DefinitionLimits {
     int half = 4;               ///< the one-sided differences' span in cells (the plane fit's half-width)
 };
 
-/// Floats of scratch definition_row needs for a row of `cols` cells.
-inline constexpr int kDefinitionScratchPerColumn = 8;
+/// The filter's step exceedance is left unevaluated (kNeedsTail, exceedance_screen.hpp) where its z
+/// is above this: there P < 0.5 - 3e-7, which cannot decide P_lethal; its value is needed only where
+/// the definition falls back on the filter's P_lethal, and is evaluated there.
+inline constexpr float kDecidingZ = 1e-6f;
 
-/// Rewrites row `row` of p_slope, p_step and p_lethal (each pointing at that row; on entry the
-/// filter-window values compute_geometric_uncertainty wrote) as the header comment says.
-void definition_row(const DefinitionLimits& limits, int row, const LayerMatrix& elevation, const LayerMatrix& variance,
-                    const UncertaintyWindowRow& windows, float* p_slope, float* p_step, float* p_lethal, float* scratch);
+/// One map row of compute_geometric_uncertainty (pointers at that row).
+struct DefinitionRow {
+    int row = 0;
+    const UncertaintyWindowRow* windows = nullptr;
+    const float* p_rough = nullptr;        ///< the filter's roughness exceedance
+    const float* z_filter_step = nullptr;  ///< the filter step's z where its p_step is kNeedsTail
+    float* p_slope = nullptr;              ///< in: the filter's; out: the definition's
+    float* p_step = nullptr;               ///< in: the filter's (maybe deferred); out: the definition's
+    float* p_lethal = nullptr;             ///< in: the filter's (known cells); out: the definition's
+};
+
+/// Floats of scratch definition_row needs per column of the row.
+inline constexpr int kDefinitionScratchPerColumn = 13;
+
+/// Rewrites p_slope, p_step and p_lethal of one row as the header comment says.
+void definition_row(DefinitionLimits limits, const LayerMatrix& elevation, const LayerMatrix& variance,
+                    const DefinitionRow& io, float* scratch);
 
 }  // namespace hybridtrav::detail

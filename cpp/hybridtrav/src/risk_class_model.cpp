@@ -79,14 +79,16 @@ void RiskClassModel::priors_of_slopes(const float* slope, std::ptrdiff_t n, unsi
 ClassMoments RiskClassModel::posterior(float* p, float total, std::size_t index) const {
     const std::size_t k_count = cost_.size();
     if (!confusion_.empty()) {  // c'_k = sum_j c_j M[j][k]: classes the cell was never seen as add nothing
-        std::fill(mapped_.begin(), mapped_.end(), 0.0f);
+        float* __restrict mapped = mapped_.data();
+        const float* __restrict matrix = confusion_.data();
+        std::fill(mapped, mapped + k_count, 0.0f);
         for (std::size_t j = 0; j < k_count; ++j) {
             const float c = p[j];
             if (c == 0.0f) continue;
-            const float* row = confusion_.data() + j * k_count;
-            for (std::size_t k = 0; k < k_count; ++k) mapped_[k] += c * row[k];
+            const float* __restrict row = matrix + j * k_count;
+            for (std::size_t k = 0; k < k_count; ++k) mapped[k] += c * row[k];
         }
-        std::copy(mapped_.begin(), mapped_.end(), p);
+        std::copy(mapped, mapped + k_count, p);
     }
     const float s0 = prior_strength_;
     const float norm = 1.0f / (total + s0);

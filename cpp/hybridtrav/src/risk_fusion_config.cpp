@@ -11,7 +11,7 @@ namespace {
 
 constexpr double kSumTolerance = 1e-6;
 constexpr double kRightAngle = 1.5707963267948966;
-constexpr std::size_t kMaxSlopeBinEdges = 30;  // the prior cells mark the bins of a block in 32 bits
+constexpr std::size_t kMaxSlopeBinEdges = 30;  // 31 bins and the pooled prior: risk_prior_cells.hpp kMaxPriors
 
 void require(bool ok, const std::string& message) {
     if (!ok) throw std::invalid_argument(message);

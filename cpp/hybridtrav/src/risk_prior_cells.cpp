@@ -21,12 +21,18 @@ struct BlockValues {
         known_flag[kBlock], risk_value[kBlock];
 };
 
-void block_values(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t count, const PriorCellLayers& io,
-                  BlockValues& v) {
+// The inputs of `count` cells (contiguous: a block, or a block's cells of one slope bin gathered).
+struct CellInputs {
+    const float* p_geo;
+    const float* safe;
+    const float* elevation;
+};
+
+void block_values(const PriorCellModel& m, std::ptrdiff_t count, const CellInputs in, BlockValues& v) {
     const float a = m.semantic_weight, b = 1.0f - a, tail = m.tail;
     const float class_part = a * m.safe_cost_sum;  // wa * sum q_k t_k, as the cell loop forms it
-    const float* pg = io.p_geo + start;
-    const float* gs = io.safe + start;
+    const float* pg = in.p_geo;
+    const float* gs = in.safe;
     for (std::ptrdiff_t c = 0; c < count; ++c) {
         const float g = finite(gs[c]) ? gs[c] : 0.0f;  // only non-finite when pg == 1
         v.scale[c] = 1.0f - pg[c];
@@ -37,15 +43,18 @@ void block_values(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t 
     }
     for (std::size_t k = 0; k < m.atom_mass.size(); ++k) {  // the tail, most expensive atoms first
         const float mass = m.atom_mass[k], cost = m.atom_cost[k];
+        int open = 0;  // cells whose tail is not yet full: when none is, the other atoms add exactly 0
         for (std::ptrdiff_t c = 0; c < count; ++c) {
             const float t = std::min(v.scale[c] * mass, tail - v.taken[c]);
             const float used = v.taken[c] < tail ? t : 0.0f;  // past the tail: adds exactly 0
             v.tail_cost[c] += used * (cost + v.geo[c]);
             v.taken[c] += used;
+            open += v.taken[c] < tail ? 1 : 0;
         }
+        if (open == 0) break;
     }
     // The outputs, at most two selects per loop: GCC does not vectorise loops with more.
-    const float* z = io.elevation + start;
+    const float* z = in.elevation;
     for (std::ptrdiff_t c = 0; c < count; ++c) {
         const float g0 = finite(gs[c]) ? gs[c] : 0.0f;
         v.mean_cost[c] = v.lethal[c] + v.scale[c] * (class_part + b * g0 * m.safe_mass);
@@ -64,29 +73,34 @@ void block_values(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t 
     }
 }
 
-// Writes a block's values; with `bins`, only into the cells of bin `which` (the others keep theirs).
+// Writes a block's values into cells start + [0, count).
 void write_block(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t count, const PriorCellLayers& io,
-                 BlockValues& v, const unsigned char* bins, unsigned char which) {
-    if (bins != nullptr) {  // a cell of another bin keeps what is in its layers: known_flag 2
-        for (std::ptrdiff_t c = 0; c < count; ++c) v.known_flag[c] = bins[c] == which ? v.known_flag[c] : 2.0f;
-    }
+                 const BlockValues& v) {
     const auto write = [&](float* out, const float* value) {
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            const float mine = v.known_flag[c] != 0.0f ? value[c] : kNaN;
-            out[start + c] = v.known_flag[c] != 2.0f ? mine : out[start + c];
-        }
+        for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = v.known_flag[c] != 0.0f ? value[c] : kNaN;
     };
     const auto constant = [&](float* out, float value) {
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            const float mine = v.known_flag[c] != 0.0f ? value : kNaN;
-            out[start + c] = v.known_flag[c] != 2.0f ? mine : out[start + c];
-        }
+        for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = v.known_flag[c] != 0.0f ? value : kNaN;
     };
     write(io.traversable, v.lethal);
     write(io.expected, v.mean_cost);
     write(io.risk, v.risk_value);
     constant(io.sem_mean, m.mean);
     constant(io.sem_std, m.std_dev);
+}
+
+// Writes gathered values back to their cells start + index[i].
+void scatter_block(const PriorCellModel& m, std::ptrdiff_t start, const unsigned short* index, std::ptrdiff_t count,
+                   const PriorCellLayers& io, const BlockValues& v) {
+    for (std::ptrdiff_t i = 0; i < count; ++i) {
+        const std::ptrdiff_t cell = start + index[i];
+        const bool known = v.known_flag[i] != 0.0f;
+        io.traversable[cell] = known ? v.lethal[i] : kNaN;
+        io.expected[cell] = known ? v.mean_cost[i] : kNaN;
+        io.risk[cell] = known ? v.risk_value[i] : kNaN;
+        io.sem_mean[cell] = known ? m.mean : kNaN;
+        io.sem_std[cell] = known ? m.std_dev : kNaN;
+    }
 }
 
 }  // namespace
@@ -113,21 +127,42 @@ void prior_cells_risk(const RiskClassModel& classes, const std::vector<PriorCell
                       const PriorCellLayers& io) {
     BlockValues values;
     unsigned char bins[kBlock];
+    unsigned short order[kBlock];  // the block's cells sorted by bin
+    float pg[kBlock], gs[kBlock], z[kBlock];
     for (std::ptrdiff_t start = 0; start < n; start += kBlock) {
         const std::ptrdiff_t count = std::min(kBlock, n - start);
+        const CellInputs block{io.p_geo + start, io.safe + start, io.elevation + start};
         if (!classes.by_slope()) {
-            block_values(models.back(), start, count, io, values);
-            write_block(models.back(), start, count, io, values, nullptr, 0);
+            block_values(models.back(), count, block, values);
+            write_block(models.back(), start, count, io, values);
             continue;
         }
         classes.priors_of_slopes(io.slope + start, count, bins);
-        std::uint32_t present = 0;
-        for (std::ptrdiff_t c = 0; c < count; ++c) present |= std::uint32_t{1} << bins[c];
-        const bool one_bin = (present & (present - 1)) == 0;
-        for (unsigned char b = 0; b < models.size(); ++b) {
-            if ((present >> b & 1u) == 0) continue;
-            block_values(models[b], start, count, io, values);
-            write_block(models[b], start, count, io, values, one_bin ? nullptr : bins, b);
+        std::ptrdiff_t in_bin[kMaxPriors] = {};
+        for (std::ptrdiff_t c = 0; c < count; ++c) ++in_bin[bins[c]];
+        const std::size_t only = static_cast<std::size_t>(bins[0]);
+        if (in_bin[only] == count) {  // one bin (a smooth patch, or all unknown): as without bins
+            block_values(models[only], count, block, values);
+            write_block(models[only], start, count, io, values);
+            continue;
+        }
+        // Several bins: each bin's cells gathered, priced together under its prior, scattered back.
+        std::ptrdiff_t first[kMaxPriors + 1] = {};
+        for (std::size_t b = 0; b < models.size(); ++b) first[b + 1] = first[b] + in_bin[b];
+        std::ptrdiff_t next[kMaxPriors];
+        std::copy(first, first + models.size(), next);
+        for (std::ptrdiff_t c = 0; c < count; ++c) order[next[bins[c]]++] = static_cast<unsigned short>(c);
+        for (std::size_t b = 0; b < models.size(); ++b) {
+            const std::ptrdiff_t m = in_bin[b];
+            if (m == 0) continue;
+            const unsigned short* index = order + first[b];
+            for (std::ptrdiff_t i = 0; i < m; ++i) {
+                pg[i] = block.p_geo[index[i]];
+                gs[i] = block.safe[index[i]];
+                z[i] = block.elevation[index[i]];
+            }
+            block_values(models[b], m, {pg, gs, z}, values);
+            scatter_block(models[b], start, index, m, io, values);
         }
     }
 }

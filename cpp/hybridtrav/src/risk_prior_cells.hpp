@@ -5,8 +5,9 @@
 // same for all cells of one slope bin, so only P_g and the safe geometric cost vary. Cell by cell,
 // the CVaR walk over the classes (a loop with an early exit) cost more than all the rest of the
 // fusion; here the cells of a block walk the classes together (classes outer, cells inner), an atom
-// that the tail no longer needs adding exactly 0, so that the loops vectorise. A block whose cells
-// fall in several slope bins is walked once per bin present, each cell keeping its own bin's. The
+// that the tail no longer needs adding exactly 0, so that the loops vectorise (and the walk stops
+// when every cell's tail is full). The cells of a block that fall in several slope bins are gathered
+// by bin and each group walks its own prior's classes. The
 // float operations and their order are those of risk_fusion.cpp's cell loop, so the results are the
 // same bit for bit (tested).
 
@@ -16,6 +17,9 @@
 #include "risk_class_model.hpp"
 
 namespace hybridtrav::detail {
+
+/// At most this many priors (slope bins and the pooled one; RiskFusionConfig allows 30 edges).
+inline constexpr std::size_t kMaxPriors = 32;
 
 struct PriorCellModel {
     float semantic_weight = 0.5f;  ///< a; b = 1 - a
