@@ -5,12 +5,15 @@
 
 #include <cmath>
 #include <cstring>
+#include <vector>
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 #include <string>
 
 #include "hybridtrav/class_counts.hpp"
 #include "hybridtrav/geometric_traversability.hpp"
+#include "hybridtrav/gaussian_tail_rows.hpp"
 #include "hybridtrav/geometric_uncertainty.hpp"
 #include "hybridtrav/risk_fusion.hpp"
 
@@ -47,6 +50,21 @@ GridMap terrain(int rows, int cols, float sigma, Height height, const GeometricC
     }
     compute_geometric_traversability(map, geometry);
     return map;
+}
+
+TEST(GaussianTailRow, WithinFourTenMillionthsOfTheExactTailOnADenseSweep) {
+    std::vector<float> z;
+    for (int i = -100000; i <= 100000; ++i) z.push_back(static_cast<float>(i) * 1e-4f);  // [-10, 10]
+    z.push_back(NAN);
+    std::vector<float> q_row(z.size());
+    gaussian_upper_tail_row(z.data(), q_row.data(), static_cast<int>(z.size()));
+    double worst = 0.0;
+    for (std::size_t i = 0; i + 1 < z.size(); ++i) worst = std::max(worst, std::abs(q_row[i] - q(z[i])));
+    EXPECT_LT(worst, 4e-7);  // measured 2.9e-7 (float rounding of the A & S polynomial near Q = 0.5)
+    EXPECT_GT(worst, 1e-9);  // (it is an approximation: a test that cannot fail would say nothing)
+    EXPECT_EQ(q_row[0], 1.0f);        // z = -10
+    EXPECT_EQ(q_row[z.size() - 2], 0.0f);  // z = 10
+    EXPECT_TRUE(std::isnan(q_row.back()));
 }
 
 TEST(LethalDefinition, ALedgeIsLethalOnlyWhereTheWheelWindowHoldsBothLevels) {
@@ -171,13 +189,11 @@ TEST(RiskSlopePrior, EachCellTakesItsSlopeBinsPrior) {
     EXPECT_NEAR(map.at(kTraversableProbability, {0, 2}), 0.9f, 1e-6f);   // water (0 + 0.2) / 2
 }
 
-TEST(RiskSlopePrior, BatchedUnseenCellsEqualTheCellByCellPathBitForBit) {
-    // With the projector's total the unseen cells are priced in batches (several bins per block);
-    // without it every cell goes through the per-cell path: the layers must be the same bits.
-    std::mt19937 rng(5);
+// The unseen cells priced in batches (with the projector's total) against every cell through the
+// per-cell path (without it): the layers must be the same bits.
+void expect_batched_equals_cell_by_cell(const std::vector<float>& slopes, unsigned seed) {
+    std::mt19937 rng(seed);
     std::uniform_real_distribution<float> unit(0.0f, 1.0f);
-    std::vector<float> slopes(1000);
-    for (float& s : slopes) s = unit(rng) < 0.1f ? NAN : static_cast<float>(unit(rng) * 4.0 * kDeg);
     GridMap batched = flat_cells(slopes);
     for (int c = 0; c < batched.cols(); ++c) {
         batched.set(kGeometricLethalProbability, {0, c}, unit(rng) < 0.05f ? NAN : 0.2f * unit(rng));
@@ -194,6 +210,16 @@ TEST(RiskSlopePrior, BatchedUnseenCellsEqualTheCellByCellPathBitForBit) {
             EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << name << " " << c << ": " << a << " vs " << b;
         }
     }
+}
+
+TEST(RiskSlopePrior, BatchedUnseenCellsEqualTheCellByCellPathBitForBit) {
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<float> noisy(1000), smooth(1000);  // bins cell by cell (gathered) and in runs (in place)
+    for (float& s : noisy) s = unit(rng) < 0.1f ? NAN : static_cast<float>(unit(rng) * 4.0 * kDeg);
+    for (std::size_t i = 0; i < smooth.size(); ++i) smooth[i] = (i / 70) % 3 == 2 ? NAN : static_cast<float>((i / 70) % 2) * 0.1f;
+    expect_batched_equals_cell_by_cell(noisy, 5);
+    expect_batched_equals_cell_by_cell(smooth, 6);
 }
 
 TEST(RiskConfusion, CountsAreReadAsTheTrueClasses) {

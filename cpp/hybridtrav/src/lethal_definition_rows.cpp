@@ -1,8 +1,8 @@
 // The definition's step, slope and lethal probability of one map row (see lethal_definition_rows.hpp).
 //
 // The loops are written as in geometric_uncertainty.cpp: one simple pass per quantity over the row,
-// selects instead of branches, so that GCC vectorises them; only the cells near a limit take the
-// tabulated tail, in a scalar pass at the end.
+// selects instead of branches, so that GCC vectorises them; the normal tail is evaluated for the
+// whole row in one vectorised pass (gaussian_tail_rows.hpp).
 #include "lethal_definition_rows.hpp"
 
 #include <algorithm>
@@ -12,6 +12,7 @@
 
 #include "exceedance_screen.hpp"
 #include "hybridtrav/gaussian_tail.hpp"
+#include "hybridtrav/gaussian_tail_rows.hpp"
 
 namespace hybridtrav::detail {
 namespace {
@@ -164,9 +165,17 @@ void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, cons
         var[c] = spread - spread == 0.0f ? from_bounds : 2.0f * o;
     }
     for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(range[c], var[c], l.h_crit, z_step[c]);
-    for (int c = 0; c < cols; ++c) {  // the cells near a limit
-        if (p_slope[c] == kNeedsTail) p_slope[c] = gaussian_upper_tail(z_slope[c]);
-        if (p_step[c] == kNeedsTail) p_step[c] = gaussian_upper_tail(z_step[c]);
+    // The cells near a limit take the tail: on a realistic map nearly all of them, for both terms,
+    // so the whole row is evaluated in a vectorised pass (gaussian_tail_rows.hpp) and selected.
+    gaussian_upper_tail_row(z_slope, z_slope, cols);
+    gaussian_upper_tail_row(z_step, z_step, cols);
+    for (int c = 0; c < cols; ++c) {
+        const float p = p_slope[c], tail = z_slope[c];
+        p_slope[c] = p == kNeedsTail ? tail : p;
+    }
+    for (int c = 0; c < cols; ++c) {
+        const float p = p_step[c], tail = z_step[c];
+        p_step[c] = p == kNeedsTail ? tail : p;
     }
     for (int c = 0; c < cols; ++c) p_step[c] = l.ground_share * p_step[c];
 

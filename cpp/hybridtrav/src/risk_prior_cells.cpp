@@ -11,6 +11,7 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr std::ptrdiff_t kBlock = 256;  // cells per batch: the per-cell scratch stays in L1
+constexpr std::ptrdiff_t kShortRun = 16;  // runs of fewer cells on average: gathered by bin instead
 
 // x - x is 0 exactly for finite x: a quiet isfinite that the vectoriser accepts.
 inline bool finite(float x) { return x - x == 0.0f; }
@@ -138,15 +139,24 @@ void prior_cells_risk(const RiskClassModel& classes, const std::vector<PriorCell
             continue;
         }
         classes.priors_of_slopes(io.slope + start, count, bins);
-        std::ptrdiff_t in_bin[kMaxPriors] = {};
-        for (std::ptrdiff_t c = 0; c < count; ++c) ++in_bin[bins[c]];
-        const std::size_t only = static_cast<std::size_t>(bins[0]);
-        if (in_bin[only] == count) {  // one bin (a smooth patch, or all unknown): as without bins
-            block_values(models[only], count, block, values);
-            write_block(models[only], start, count, io, values);
+        // The slope of a plane fit is smooth: a block's bins come in runs, each priced in place
+        // under its prior; where noise breaks them into many short runs, gather each bin's cells.
+        std::ptrdiff_t runs = 1;
+        for (std::ptrdiff_t c = 1; c < count; ++c) runs += bins[c] != bins[c - 1] ? 1 : 0;
+        if (runs * kShortRun <= count) {
+            for (std::ptrdiff_t from = 0; from < count;) {
+                std::ptrdiff_t to = from + 1;
+                while (to < count && bins[to] == bins[from]) ++to;
+                const PriorCellModel& model = models[bins[from]];
+                const CellInputs run{block.p_geo + from, block.safe + from, block.elevation + from};
+                block_values(model, to - from, run, values);
+                write_block(model, start + from, to - from, io, values);
+                from = to;
+            }
             continue;
         }
-        // Several bins: each bin's cells gathered, priced together under its prior, scattered back.
+        std::ptrdiff_t in_bin[kMaxPriors] = {};
+        for (std::ptrdiff_t c = 0; c < count; ++c) ++in_bin[bins[c]];
         std::ptrdiff_t first[kMaxPriors + 1] = {};
         for (std::size_t b = 0; b < models.size(); ++b) first[b + 1] = first[b] + in_bin[b];
         std::ptrdiff_t next[kMaxPriors];
