@@ -60,7 +60,7 @@ def _risk_map():
     return grid, geometry, fusion, int(wedge.sum())
 
 
-# The layers compute_uncertainty and RiskFusion.compute write (a fresh snapshot has none of them).
+# The layers RiskFusion.compute writes (a fresh snapshot has none of them).
 RISK_LAYERS = ("slope_exceed_probability", "roughness_exceed_probability", "step_exceed_probability",
                "geometric_lethal_probability", "geometric_safe_cost", "traversable_probability", "expected_cost",
                "risk_cost", "semantic_expected_cost", "semantic_cost_std")
@@ -82,51 +82,68 @@ def _timed_pairs(grid, function, repeats: int, clock=time.process_time) -> tuple
 
 
 def _pipeline_fusion():
-    """The RiskFusion `Pipeline` runs in fusion mode risk with the shipped settings (semantics/risk.py:
-    the definition's lethal probability, the slope-conditioned prior, the shipped model's confusion)."""
+    """The RiskFusion `Pipeline` runs in fusion mode risk with the shipped settings: its ``compute`` writes the
+    geometric uncertainty in the lethal definition's mode, then the fusion with the slope-conditioned prior
+    and the shipped model's confusion, each one call into the C++ core (semantics/risk.py)."""
     from hybridtrav.config.settings import load_pipeline_config
     from hybridtrav.pipeline.build import make_risk_fusion
 
     return make_risk_fusion(load_pipeline_config(None, {"fusion": {"mode": "risk"}}, use_environment=False))
 
 
-def _core_fusion_only(fusion):
-    """The same fusion reduced to the core's own work (no Python-side calibration model)."""
+def _parts(fusion):
+    """The pipeline's two core calls apart: (uncertainty, fusion), as ``fusion.compute`` makes them."""
     import copy
 
-    core = copy.copy(fusion)
-    core.geometry, core.slope_prior, core.confusion = None, None, None
-    return core
+    fusion_only = copy.copy(fusion)
+    fusion_only._traversability = None  # the uncertainty layers are already there
+    uncertainty = lambda grid: fusion._traversability.compute_uncertainty(  # noqa: E731
+        grid, fusion.sigma_factor, lethal_event="definition", step_ground_share=fusion.step_ground_share)
+    return uncertainty, fusion_only.compute
+
+
+def _without_calibration_model(fusion):
+    """The core as it was before the calibration model moved in (main 0637c6b's 4.6 ms): the filter-window
+    lethal event, one prior, the counts as they are."""
+    import copy
+
+    plain = copy.copy(fusion)
+    plain._traversability, plain.slope_prior, plain.confusion = None, None, None
+    return plain.compute
 
 
 def run(ctx) -> list[dict]:
     repeats = 5 if ctx.quick else 30
     grid, geometry, _, wedge = _risk_map()
     fusion = _pipeline_fusion()
-    core_only = _core_fusion_only(fusion)
-    both_call = lambda: (geometry.compute_uncertainty(grid, 2.0), fusion.compute(grid))  # noqa: E731
-    fresh_times, existing_times = _timed_pairs(grid, both_call, repeats)
+    assert fusion.confusion is not None and fusion.slope_prior is not None, "the shipped calibration model is missing"
+    uncertainty_call, fusion_call = _parts(fusion)
+    plain_fusion = _without_calibration_model(fusion)
+    pipeline_call = lambda: fusion.compute(grid)  # noqa: E731
+    fresh_times, existing_times = _timed_pairs(grid, pipeline_call, repeats)
     fresh = min(fresh_times), statistics.median(fresh_times)
     both = min(existing_times), statistics.median(existing_times)
-    fresh_wall = min(_timed_pairs(grid, both_call, repeats, time.perf_counter)[0])
-    uncertainty = _timed(lambda: geometry.compute_uncertainty(grid, 2.0), repeats)
-    risk = _timed(lambda: fusion.compute(grid), repeats)
-    core = _timed(lambda: core_only.compute(grid), repeats)
-    core_both = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), core_only.compute(grid)), repeats)
+    fresh_wall = min(_timed_pairs(grid, pipeline_call, repeats, time.perf_counter)[0])
+    uncertainty = _timed(lambda: uncertainty_call(grid), repeats)
+    risk = _timed(lambda: fusion_call(grid), repeats)
+    plain = _timed(lambda: (geometry.compute_uncertainty(grid, 2.0), plain_fusion(grid)), repeats)
+    plain_fusion_only = _timed(lambda: plain_fusion(grid), repeats)
+    fusion.compute(grid)  # leave the pipeline's layers in the map
     rows = [
         {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion as the pipeline runs them",
          "value": fresh[0], "unit": "ms", "target": "<= 5 ms",
-         "note": f"median {fresh[1]:.2f} ms, single thread, shipped settings (definition-mode lethal probability, "
-                 f"slope prior, the demo model's confusion), on a map without the risk layers (as every frame's "
-                 f"snapshot); {wedge} cells with counts; wall clock min {fresh_wall:.2f} ms; into existing layers, "
-                 f"alternating with it, {both[0]:.2f} ms (median {both[1]:.2f})"},
-        {"figure": "  of which geometric uncertainty (C++: one window sweep + tabulated normal tail)", "value": uncertainty[0],
-         "unit": "ms", "note": f"median {uncertainty[1]:.2f} ms"},
-        {"figure": "  of which risk fusion (18 classes, CVaR 0.9; Python calibration model + C++ core)", "value": risk[0],
+         "note": f"median {fresh[1]:.2f} ms, single thread, shipped settings (RiskFusion.compute: the lethal "
+                 f"definition's uncertainty, the slope prior, the demo model's confusion, all in the C++ core), on a "
+                 f"map without the risk layers (as every frame's snapshot); {wedge} cells with counts; wall clock min "
+                 f"{fresh_wall:.2f} ms; into existing layers, alternating with it, {both[0]:.2f} ms (median {both[1]:.2f})"},
+        {"figure": "  of which geometric uncertainty (C++, LethalEvent.definition: wheel-window step, gentler slope)",
+         "value": uncertainty[0], "unit": "ms", "note": f"median {uncertainty[1]:.2f} ms"},
+        {"figure": "  of which risk fusion (C++, 18 classes, prior by slope bin, confusion, CVaR 0.9)", "value": risk[0],
          "unit": "ms", "note": f"median {risk[1]:.2f} ms"},
-        {"figure": "  the C++ core alone: uncertainty + fusion without the Python calibration model", "value": core_both[0],
-         "unit": "ms", "note": f"fusion alone {core[0]:.2f} ms (median {core[1]:.2f}); what the pipeline would cost "
-                               "with that model moved into the core (docs/risk.md, requests R1-R3)"},
+        {"figure": "  the core without the calibration model (filter-window event, one prior, no confusion)",
+         "value": plain[0], "unit": "ms",
+         "note": f"fusion alone {plain_fusion_only[0]:.2f} ms (median {plain_fusion_only[1]:.2f}); the figure before "
+                 "R1-R3 (docs/risk.md), for comparison in the same run"},
     ]
     rows += _projection_rows(repeats)
     if not ctx.quick:
