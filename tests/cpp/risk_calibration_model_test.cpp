@@ -236,6 +236,10 @@ TEST(RiskConfusion, CountsAreReadAsTheTrueClasses) {
     EXPECT_NEAR(map.at(kTraversableProbability, {0, 0}), 0.75f, 1e-6f);
     EXPECT_NEAR(map.at(kExpectedCost, {0, 0}), 0.2875f, 1e-6f);
     EXPECT_FLOAT_EQ(map.at(kRiskCost, {0, 0}), 1.0f);
+    config.lethal = 0.5;  // the safe classes' sums taken explicitly: the same numbers
+    compute_risk(map, map, config);
+    EXPECT_NEAR(map.at(kTraversableProbability, {0, 0}), 0.75f, 1e-6f);
+    EXPECT_NEAR(map.at(kExpectedCost, {0, 0}), 0.2875f, 1e-6f);
     config.confusion.clear();  // without it the cell is grass for sure
     compute_risk(map, map, config);
     EXPECT_NEAR(map.at(kTraversableProbability, {0, 0}), 1.0f, 1e-6f);

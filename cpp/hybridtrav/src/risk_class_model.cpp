@@ -19,6 +19,8 @@ float float_edge(double edge) {
 
 std::vector<float> to_float(const std::vector<double>& values) { return {values.begin(), values.end()}; }
 
+constexpr std::size_t kProperties = 8;  // of mapped_properties_: 5 used, padded for the vector unit
+
 }  // namespace
 
 RiskClassModel::RiskClassModel(const RiskFusionConfig& config)
@@ -35,10 +37,20 @@ RiskClassModel::RiskClassModel(const RiskFusionConfig& config)
     for (const std::vector<double>& prior : config.slope_priors) priors_.push_back(to_float(prior));
     priors_.push_back(to_float(config.prior));  // the pooled one, last
     for (const std::vector<float>& prior : priors_) prior_moments_.push_back(moments(prior.data()));
-    for (const std::vector<double>& row : config.confusion) {
-        for (double value : row) confusion_.push_back(static_cast<float>(value));
+    if (!config.confusion.empty()) {
+        confusion_t_.resize(k_count * k_count);
+        mapped_properties_.assign(k_count * kProperties, 0.0f);
+        for (std::size_t j = 0; j < k_count; ++j) {
+            double sums[kProperties] = {};
+            for (std::size_t k = 0; k < k_count; ++k) {
+                const double m = config.confusion[j][k], t = config.class_costs[k], safe = lethal_[k] ? 0.0 : 1.0;
+                confusion_t_[k * k_count + j] = static_cast<float>(m);
+                const double properties[5] = {1.0 - safe, t, t * t, safe, safe * t};
+                for (std::size_t i = 0; i < 5; ++i) sums[i] += m * properties[i];
+            }
+            for (std::size_t i = 0; i < kProperties; ++i) mapped_properties_[j * kProperties + i] = static_cast<float>(sums[i]);
+        }
     }
-    mapped_.resize(k_count);
 }
 
 ClassMoments RiskClassModel::moments(const float* q) const {
@@ -50,6 +62,7 @@ ClassMoments RiskClassModel::moments(const float* q) const {
         second += q[k] * cost_[k] * cost_[k];
     }
     m.std_dev = std::sqrt(std::max(second - m.mean * m.mean, 0.0f));
+    m.second = second;
     // 1 - lethal and mean - lethal when every lethal class costs exactly 1, summed explicitly when
     // lethal classes may cost less.
     m.safe = {1.0f - m.lethal_mass, m.mean - m.lethal_mass};
@@ -78,23 +91,43 @@ void RiskClassModel::priors_of_slopes(const float* slope, std::ptrdiff_t n, unsi
 
 ClassMoments RiskClassModel::posterior(float* p, float total, std::size_t index) const {
     const std::size_t k_count = cost_.size();
-    if (!confusion_.empty()) {  // c'_k = sum_j c_j M[j][k]: classes the cell was never seen as add nothing
-        float* __restrict mapped = mapped_.data();
-        const float* __restrict matrix = confusion_.data();
-        std::fill(mapped, mapped + k_count, 0.0f);
-        for (std::size_t j = 0; j < k_count; ++j) {
-            const float c = p[j];
-            if (c == 0.0f) continue;
-            const float* __restrict row = matrix + j * k_count;
-            for (std::size_t k = 0; k < k_count; ++k) mapped[k] += c * row[k];
-        }
-        std::copy(mapped, mapped + k_count, p);
-    }
     const float s0 = prior_strength_;
     const float norm = 1.0f / (total + s0);
     const std::vector<float>& prior = priors_[index];
     for (std::size_t k = 0; k < k_count; ++k) p[k] = (p[k] + s0 * prior[k]) * norm;
     return moments(p);
+}
+
+ClassMoments RiskClassModel::confused_moments(const float* counts, float total, std::size_t index) const {
+    float sums[kProperties] = {};  // sum_j c_j (M property)_j: classes the cell was never seen as add nothing
+    for (std::size_t j = 0; j < cost_.size(); ++j) {
+        const float c = counts[j];
+        if (c == 0.0f) continue;
+        const float* row = mapped_properties_.data() + j * kProperties;
+        for (std::size_t i = 0; i < kProperties; ++i) sums[i] += c * row[i];
+    }
+    const float s0 = prior_strength_;
+    const float norm = 1.0f / (total + s0);
+    const ClassMoments& prior = prior_moments_[index];  // its own moments, as sum pi = 1
+    ClassMoments m;
+    m.lethal_mass = (sums[0] + s0 * prior.lethal_mass) * norm;
+    m.mean = (sums[1] + s0 * prior.mean) * norm;
+    m.second = (sums[2] + s0 * prior.second) * norm;
+    m.std_dev = std::sqrt(std::max(m.second - m.mean * m.mean, 0.0f));
+    m.safe = {1.0f - m.lethal_mass, m.mean - m.lethal_mass};
+    if (lethal_below_one_) {
+        m.safe = {(sums[3] + s0 * prior.safe.mass) * norm, (sums[4] + s0 * prior.safe.cost_sum) * norm};
+    }
+    return m;
+}
+
+float RiskClassModel::confused_probability(std::size_t k, const float* counts, float total, std::size_t index) const {
+    const std::size_t k_count = cost_.size();
+    const float* column = confusion_t_.data() + k * k_count;
+    float mapped = 0.0f;
+    for (std::size_t j = 0; j < k_count; ++j) mapped += counts[j] * column[j];
+    const float s0 = prior_strength_;
+    return (mapped + s0 * priors_[index][k]) * (1.0f / (total + s0));
 }
 
 }  // namespace hybridtrav::detail

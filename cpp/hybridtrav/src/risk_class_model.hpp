@@ -20,6 +20,7 @@ struct SafeSums {
 /// it, and its non-lethal classes' sums.
 struct ClassMoments {
     float lethal_mass = 0.0f, mean = 0.0f, std_dev = 0.0f;
+    float second = 0.0f;  ///< the mean of t_k^2
     SafeSums safe;
 };
 
@@ -47,9 +48,17 @@ public:
     }
     /// prior_of_slope of n slopes at once (a loop per edge, which vectorises).
     void priors_of_slopes(const float* slope, std::ptrdiff_t n, unsigned char* out) const;
-    /// A seen cell: `p` holds its counts (in class order, unknown read as 0) summing to `total` > 0;
-    /// on return p is the posterior under prior `index`.
+    bool has_confusion() const { return !confusion_t_.empty(); }
+    /// A seen cell without confusion: `p` holds its counts (in class order, unknown read as 0) summing
+    /// to `total` > 0; on return p is the posterior under prior `index`.
     ClassMoments posterior(float* p, float total, std::size_t index) const;
+    /// A seen cell with confusion: the posterior's moments from its raw `counts`. The moments are
+    /// linear in p = (c M + s0 pi) / (sum c + s0), so they are read from M's products with the class
+    /// properties (K numbers a class, not K x K a cell); the CVaR, which visits a few classes,
+    /// takes their probabilities from `confused_probability`.
+    ClassMoments confused_moments(const float* counts, float total, std::size_t index) const;
+    /// p_k of a seen cell with confusion (as confused_moments).
+    float confused_probability(std::size_t k, const float* counts, float total, std::size_t index) const;
 
 private:
     ClassMoments moments(const float* q) const;
@@ -62,8 +71,9 @@ private:
     std::vector<float> edges_;  // the slope bins' edges as the smallest float >= each
     std::vector<std::vector<float>> priors_;
     std::vector<ClassMoments> prior_moments_;
-    std::vector<float> confusion_;  // row-major classes x classes, empty: none
-    mutable std::vector<float> mapped_;
+    std::vector<float> confusion_t_;  // M transposed (row k: P(true k | said j) over j), empty: none
+    // Per said class j: sum_k M[j][k] times lethal_k, t_k, t_k^2, safe_k, safe_k t_k (and 3 zeros).
+    std::vector<float> mapped_properties_;
 };
 
 }  // namespace hybridtrav::detail

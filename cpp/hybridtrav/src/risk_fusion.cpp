@@ -104,7 +104,10 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         const std::size_t prior_index = slope ? classes.prior_of_slope(slope[i]) : classes.priors() - 1;
         detail::ClassMoments moments = classes.prior_moments(prior_index);
         const float* q = classes.prior(prior_index).data();
-        if (seen) {
+        const bool confused = seen && classes.has_confusion();  // p then stays the raw counts
+        if (confused) {
+            moments = classes.confused_moments(p.data(), total, prior_index);
+        } else if (seen) {
             moments = classes.posterior(p.data(), total, prior_index);
             q = p.data();
         }
@@ -128,7 +131,8 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         mean_cost += safe_scale * (wa * sums.cost_sum + wb * gsafe * sums.mass);
         for (std::size_t k : classes.safe_order()) {  // the tail: most expensive safe atoms first
             if (taken >= tail) break;
-            const float t = std::min(safe_scale * q[k], tail - taken);
+            const float qk = confused ? classes.confused_probability(k, p.data(), total, prior_index) : q[k];
+            const float t = std::min(safe_scale * qk, tail - taken);
             tail_cost += t * (wa * cost[k] + wb * gsafe);
             taken += t;
         }
