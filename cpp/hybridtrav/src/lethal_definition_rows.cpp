@@ -30,35 +30,20 @@ inline float clean_variance(float v) { return v > 0.0f ? std::min(v, kFloatMax) 
 // where only one is (NaN where neither). At most two selects per loop, so that GCC vectorises them.
 void gentler(int cols, const float* __restrict f, const float* __restrict b, const float* __restrict vf,
              const float* __restrict vb, float* __restrict g, float* __restrict v) {
-    // (each value loaded into a local first: a select between two array elements reads to GCC as a
-    // conditional load, which it does not vectorise)
+    // (one store per loop, each value loaded into a local first: GCC if-converts a chain of selects
+    // feeding one store, not selects feeding two, nor a select between two array elements)
     for (int c = 0; c < cols; ++c) {
         const float fc = f[c], bc = b[c];
-        g[c] = std::fabs(fc) < std::fabs(bc) ? fc : bc;
+        const float agreed = std::fabs(fc) < std::fabs(bc) ? fc : bc;
+        const float both = fc * bc > 0.0f ? agreed : 0.0f;
+        const float one_known = fc != fc ? bc : fc;  // (both unknown: NaN)
+        g[c] = (fc != fc) | (bc != bc) ? one_known : both;
     }
     for (int c = 0; c < cols; ++c) {
         const float fc = f[c], bc = b[c], vfc = vf[c], vbc = vb[c];
-        v[c] = std::fabs(fc) < std::fabs(bc) ? vfc : vbc;
-    }
-    for (int c = 0; c < cols; ++c) {
-        const float fc = f[c], bc = b[c], gc = g[c];
-        g[c] = fc * bc > 0.0f ? gc : 0.0f;
-    }
-    for (int c = 0; c < cols; ++c) {
-        const float fc = f[c], bc = b[c], gc = g[c];
-        g[c] = fc != fc ? bc : gc;
-    }
-    for (int c = 0; c < cols; ++c) {
-        const float fc = f[c], vbc = vb[c], vc = v[c];
-        v[c] = fc != fc ? vbc : vc;
-    }
-    for (int c = 0; c < cols; ++c) {
-        const float fc = f[c], bc = b[c], gc = g[c];
-        g[c] = (bc != bc) & (fc == fc) ? fc : gc;
-    }
-    for (int c = 0; c < cols; ++c) {
-        const float fc = f[c], bc = b[c], vfc = vf[c], vc = v[c];
-        v[c] = (bc != bc) & (fc == fc) ? vfc : vc;
+        const float chosen = std::fabs(fc) < std::fabs(bc) ? vfc : vbc;
+        const float only_forward = (bc != bc) & (fc == fc) ? vfc : chosen;
+        v[c] = fc != fc ? vbc : only_forward;
     }
 }
 
@@ -140,8 +125,10 @@ void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, cons
         const float a = x == x ? x : -1.0f, d = y == y ? y : -1.0f;
         vx[c] = std::max(a, d);
     }
-    for (int c = 0; c < cols; ++c) gx[c] = std::sqrt(gx[c] * gx[c] + gy[c] * gy[c]);
-    for (int c = 0; c < cols; ++c) gy[c] = screened_exceedance(gx[c], vx[c], l.tan_crit, z_slope[c]);
+    for (int c = 0; c < cols; ++c) {
+        const float x = gx[c], y = gy[c];
+        gy[c] = screened_exceedance(std::sqrt(x * x + y * y), vx[c], l.tan_crit, z_slope[c]);
+    }
     for (int c = 0; c < cols; ++c) {
         const float zc = z[c], old = old_slope[c], p = gy[c];
         const float filter = zc - zc == 0.0f ? old : kNaN;
@@ -157,11 +144,8 @@ void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, cons
         range[c] = zc - zc == 0.0f ? r : kNaN;
     }
     for (int c = 0; c < cols; ++c) {
-        const float spread = wheel_upper[c] - range[c];
-        var[c] = spread < 0.0f ? 0.0f : spread * spread * l.step_scale2;
-    }
-    for (int c = 0; c < cols; ++c) {
-        const float spread = wheel_upper[c] - range[c], o = own[c], from_bounds = var[c];
+        const float spread = wheel_upper[c] - range[c], o = own[c];
+        const float from_bounds = spread < 0.0f ? 0.0f : spread * spread * l.step_scale2;
         var[c] = spread - spread == 0.0f ? from_bounds : 2.0f * o;
     }
     for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(range[c], var[c], l.h_crit, z_step[c]);
@@ -198,7 +182,13 @@ void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, cons
         const float value = k != 0.0f ? value_if_known : filter;
         p_lethal[c] = filter == filter ? value : kNaN;
     }
-    for (int c = 0; c < cols; ++c) {  // rare: the filter's value, with its step tail if it was deferred
+    // Where the definition does not decide but the filter does, the filter's value, with its step tail if
+    // it was deferred. (In exact arithmetic no such cell exists: without a plane fit the filter decides
+    // only by its step, over h_crit, and then the wheel window's range is over h_crit too; kept for the
+    // rounding at the limit, as the Python reference has it.)
+    int fall_back = 0;
+    for (int c = 0; c < cols; ++c) fall_back += (known[c] == 0.0f) & (p_lethal[c] == p_lethal[c]) ? 1 : 0;
+    for (int c = 0; fall_back > 0 && c < cols; ++c) {
         if (known[c] == 0.0f && p_lethal[c] == p_lethal[c]) {
             p_lethal[c] = filter_lethal(old_slope[c], io.p_rough[c], old_step[c], io.z_filter_step[c]);
         }
