@@ -39,8 +39,8 @@ void bind_risk(py::module_& m) {
                              const std::vector<double>& slope_bin_edges,
                              const std::vector<std::vector<double>>& slope_priors,
                              const std::vector<std::vector<double>>& confusion) {
-        RiskFusionConfig config{class_ids,      class_costs, prior,        prior_strength, cvar_alpha, semantic_weight,
-                                lethal,         slope_bin_edges, slope_priors, confusion};
+        RiskFusionConfig config{class_ids, class_costs, prior, prior_strength, cvar_alpha,
+                                semantic_weight, lethal, slope_bin_edges, slope_priors, confusion};
         py::gil_scoped_release release;
         compute_risk(map, evidence, config);
     }, py::arg("grid_map"), py::arg("evidence"), py::arg("class_ids"), py::arg("class_costs"), py::arg("prior"),
