@@ -10,6 +10,8 @@
 #include "hybridtrav/gaussian_tail.hpp"
 #include "hybridtrav/plane_fit.hpp"
 #include "hybridtrav/uncertainty_windows.hpp"
+#include "exceedance_screen.hpp"
+#include "lethal_definition_rows.hpp"
 
 namespace hybridtrav {
 namespace {
@@ -44,24 +46,15 @@ inline float exceed_from_variance(float mean, float var, float limit) {
 // them in registers (through references every store could alias them, as far as the compiler knows).
 struct Limits {
     float inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3;
+    // LethalEvent::kDefinition replaces the filter's step exceedance: its tail is evaluated only where
+    // it may decide (P >= 0.5, z <= kDecidingZ); elsewhere p_step keeps kNeedsTail and its z, for the
+    // few cells where the definition falls back on the filter's value (lethal_definition_rows.hpp).
+    int defer_step_tails;
 };
 
-// exceed_from_variance without the tail evaluation: its value, or kNeedsTail where the tail must be
-// evaluated at `z` (the same d / sqrt(var)). Branch-free (selects of int masks), so that the row
-// loops vectorise; only the cells near a limit are left for the scalar pass.
-constexpr float kNeedsTail = -1.0f;
-constexpr float kNeedsTan = -2.0f;
-
-inline float screened_exceedance(float mean, float var, float limit, float& z) {
-    const float d = limit - mean;
-    const int hard = !(var > 0.0f) | !(var - var == 0.0f);  // sd 0 or not finite: the hard threshold
-    const int far = d * d > 64.0f * var;
-    const float hard_value = d < 0.0f ? 1.0f : 0.0f;
-    const float far_value = d > 0.0f ? 0.0f : 1.0f;
-    z = d / std::sqrt(var);
-    const float value = hard ? hard_value : (far ? far_value : kNeedsTail);
-    return mean == mean ? value : kNaN;
-}
+using detail::kNeedsTail;
+using detail::screened_exceedance;
+constexpr float kNeedsTan = -2.0f;  // a slope near its limit: its tan and then the tail
 
 // The three exceedances of one row: screened in vectorised loops, then the tail (or a tan, for a
 // slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats.
@@ -94,7 +87,9 @@ void exceedance_row(const Limits l, int cols, const float* __restrict slope, con
     for (int c = 0; c < cols; ++c) {
         if (p_slope[c] == kNeedsTan) p_slope[c] = exceed_from_variance(std::tan(slope[c]), var_g[c], l.tan_crit);
         if (p_rough[c] == kNeedsTail) p_rough[c] = gaussian_upper_tail(z_rough[c]);
-        if (p_step[c] == kNeedsTail) p_step[c] = gaussian_upper_tail(z_step[c]);
+        if (p_step[c] == kNeedsTail && !(l.defer_step_tails && z_step[c] > detail::kDecidingZ)) {
+            p_step[c] = gaussian_upper_tail(z_step[c]);
+        }
     }
 }
 
@@ -147,6 +142,13 @@ void GeometricUncertaintyConfig::validate() const {
         throw std::invalid_argument("GeometricUncertaintyConfig.bounds_sigma_factor must be > 0, got " +
                                     std::to_string(bounds_sigma_factor));
     }
+    if (lethal_event != LethalEvent::kFilterWindows && lethal_event != LethalEvent::kDefinition) {
+        throw std::invalid_argument("GeometricUncertaintyConfig.lethal_event is not a LethalEvent");
+    }
+    if (!(step_ground_share > 0.0 && step_ground_share <= 1.0)) {
+        throw std::invalid_argument("GeometricUncertaintyConfig.step_ground_share must lie in (0, 1], got " +
+                                    std::to_string(step_ground_share));
+    }
 }
 
 float exceed_probability(float mean, float sd, float limit) {
@@ -196,18 +198,33 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     // step's windows over the bounds and, for the spread, over the elevation itself, i.e. the step
     // before its n_crit correction, so that the correction, which lowers the step, is not read as
     // uncertainty).
-    const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3};
+    const bool definition = config.lethal_event == LethalEvent::kDefinition;
+    const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3, definition ? 1 : 0};
     const int cols = static_cast<int>(slope.cols());
-    std::vector<float> scratch(3 * static_cast<std::size_t>(cols));
+    const LayerMatrix& elevation = input(map, "elevation");
+    detail::DefinitionLimits definition_limits;
+    definition_limits.h_crit = h_crit;
+    definition_limits.tan_crit = tan_crit;
+    definition_limits.step_scale2 = step_scale2;
+    definition_limits.ground_share = static_cast<float>(config.step_ground_share);
+    definition_limits.run = static_cast<float>(fit_half * res);
+    definition_limits.run2 = static_cast<float>((fit_half * res) * (fit_half * res));
+    definition_limits.half = fit_half;
+    const std::size_t per_column = 3 + (definition ? detail::kDefinitionScratchPerColumn : 0);
+    std::vector<float> scratch(per_column * static_cast<std::size_t>(cols));
     const auto cell_row = [&](const UncertaintyWindowRow& windows) {
         const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
         const float *s = slope.data() + offset, *r = roughness.data() + offset, *h = step.data() + offset;
         float *ps = p_slope.data() + offset, *pr = p_rough.data() + offset, *ph = p_step.data() + offset;
         exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph, scratch.data());
         combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
+        if (definition) {  // after combine_row: the safe cost and which cells are known stay the filter's
+            // (exceedance_row left the filter step's z in scratch[2 cols, 3 cols); combine_row used less)
+            const detail::DefinitionRow io{windows.row, &windows, pr, scratch.data() + 2 * cols, ps, ph, p_lethal.data() + offset};
+            detail::definition_row(definition_limits, elevation, variance, io, scratch.data() + 3 * cols);
+        }
     };
-    sweep_uncertainty_windows(variance, lower, upper, input(map, "elevation"), {fit_half, first_half, second_half},
-                              cell_row);
+    sweep_uncertainty_windows(variance, lower, upper, elevation, {fit_half, first_half, second_half}, cell_row);
 }
 
 }  // namespace hybridtrav

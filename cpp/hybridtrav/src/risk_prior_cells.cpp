@@ -1,8 +1,9 @@
-// Batched risk of the cells priced by the prior alone (see risk_prior_cells.hpp).
+// Batched risk of the cells priced by a prior alone (see risk_prior_cells.hpp).
 #include "risk_prior_cells.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace hybridtrav::detail {
@@ -10,67 +11,169 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 constexpr std::ptrdiff_t kBlock = 256;  // cells per batch: the per-cell scratch stays in L1
+constexpr std::ptrdiff_t kShortRun = 16;  // runs of fewer cells on average: gathered by bin instead
 
 // x - x is 0 exactly for finite x: a quiet isfinite that the vectoriser accepts.
 inline bool finite(float x) { return x - x == 0.0f; }
 
-}  // namespace
+// One block's values under one prior model, before they are written.
+struct BlockValues {
+    float scale[kBlock], lethal[kBlock], geo[kBlock], taken[kBlock], tail_cost[kBlock], mean_cost[kBlock],
+        known_flag[kBlock], risk_value[kBlock];
+};
 
-void prior_cells_risk(const PriorCellModel& m, std::ptrdiff_t n, const PriorCellLayers& io) {
+// The inputs of `count` cells (contiguous: a block, or a block's cells of one slope bin gathered).
+struct CellInputs {
+    const float* p_geo;
+    const float* safe;
+    const float* elevation;
+};
+
+void block_values(const PriorCellModel& m, std::ptrdiff_t count, const CellInputs in, BlockValues& v) {
     const float a = m.semantic_weight, b = 1.0f - a, tail = m.tail;
     const float class_part = a * m.safe_cost_sum;  // wa * sum q_k t_k, as the cell loop forms it
-    float scale[kBlock], lethal[kBlock], geo[kBlock], taken[kBlock], tail_cost[kBlock], mean_cost[kBlock], known_flag[kBlock],
-        risk_value[kBlock];
+    const float* pg = in.p_geo;
+    const float* gs = in.safe;
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        const float g = finite(gs[c]) ? gs[c] : 0.0f;  // only non-finite when pg == 1
+        v.scale[c] = 1.0f - pg[c];
+        v.lethal[c] = pg[c] + v.scale[c] * m.lethal_mass;
+        v.geo[c] = b * g;
+        v.taken[c] = std::min(v.lethal[c], tail);
+        v.tail_cost[c] = v.taken[c];
+    }
+    for (std::size_t k = 0; k < m.atom_mass.size(); ++k) {  // the tail, most expensive atoms first
+        const float mass = m.atom_mass[k], cost = m.atom_cost[k];
+        int open = 0;  // cells whose tail is not yet full: when none is, the other atoms add exactly 0
+        for (std::ptrdiff_t c = 0; c < count; ++c) {
+            const float t = std::min(v.scale[c] * mass, tail - v.taken[c]);
+            const float used = v.taken[c] < tail ? t : 0.0f;  // past the tail: adds exactly 0
+            v.tail_cost[c] += used * (cost + v.geo[c]);
+            v.taken[c] += used;
+            open += v.taken[c] < tail ? 1 : 0;
+        }
+        if (open == 0) break;
+    }
+    // The outputs, at most two selects per loop: GCC does not vectorise loops with more.
+    const float* z = in.elevation;
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        const float g0 = finite(gs[c]) ? gs[c] : 0.0f;
+        v.mean_cost[c] = v.lethal[c] + v.scale[c] * (class_part + b * g0 * m.safe_mass);
+    }
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        // Unseen cells are unknown unless the geometry is (eq. 5's unknown stays unknown).
+        const bool known = finite(z[c]) & finite(pg[c]) & ((pg[c] == 1.0f) | finite(gs[c]));
+        v.known_flag[c] = known ? 1.0f : 0.0f;
+    }
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        v.risk_value[c] = std::min(v.tail_cost[c] / std::max(v.taken[c], 1e-12f), 1.0f);
+    }
+    for (std::ptrdiff_t c = 0; c < count; ++c) {
+        v.lethal[c] = 1.0f - v.lethal[c];  // now P(traversable)
+        v.mean_cost[c] = std::min(v.mean_cost[c], 1.0f);
+    }
+}
+
+// Writes a block's values into cells start + [0, count).
+void write_block(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t count, const PriorCellLayers& io,
+                 const BlockValues& v) {
+    const auto write = [&](float* out, const float* value) {
+        for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = v.known_flag[c] != 0.0f ? value[c] : kNaN;
+    };
+    const auto constant = [&](float* out, float value) {
+        for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = v.known_flag[c] != 0.0f ? value : kNaN;
+    };
+    write(io.traversable, v.lethal);
+    write(io.expected, v.mean_cost);
+    write(io.risk, v.risk_value);
+    constant(io.sem_mean, m.mean);
+    constant(io.sem_std, m.std_dev);
+}
+
+// Writes gathered values back to their cells start + index[i].
+void scatter_block(const PriorCellModel& m, std::ptrdiff_t start, const unsigned short* index, std::ptrdiff_t count,
+                   const PriorCellLayers& io, const BlockValues& v) {
+    for (std::ptrdiff_t i = 0; i < count; ++i) {
+        const std::ptrdiff_t cell = start + index[i];
+        const bool known = v.known_flag[i] != 0.0f;
+        io.traversable[cell] = known ? v.lethal[i] : kNaN;
+        io.expected[cell] = known ? v.mean_cost[i] : kNaN;
+        io.risk[cell] = known ? v.risk_value[i] : kNaN;
+        io.sem_mean[cell] = known ? m.mean : kNaN;
+        io.sem_std[cell] = known ? m.std_dev : kNaN;
+    }
+}
+
+}  // namespace
+
+PriorCellModel prior_cell_model(const RiskClassModel& classes, std::size_t index, float semantic_weight, float tail) {
+    const ClassMoments& moments = classes.prior_moments(index);
+    const std::vector<float>& prior = classes.prior(index);
+    PriorCellModel model;
+    model.semantic_weight = semantic_weight;
+    model.tail = tail;
+    model.lethal_mass = moments.lethal_mass;
+    model.mean = moments.mean;
+    model.std_dev = moments.std_dev;
+    model.safe_mass = moments.safe.mass;
+    model.safe_cost_sum = moments.safe.cost_sum;
+    for (std::size_t k : classes.safe_order()) {
+        model.atom_mass.push_back(prior[k]);
+        model.atom_cost.push_back(semantic_weight * classes.cost()[k]);
+    }
+    return model;
+}
+
+void prior_cells_risk(const RiskClassModel& classes, const std::vector<PriorCellModel>& models, std::ptrdiff_t n,
+                      const PriorCellLayers& io) {
+    BlockValues values;
+    unsigned char bins[kBlock];
+    unsigned short order[kBlock];  // the block's cells sorted by bin
+    float pg[kBlock], gs[kBlock], z[kBlock];
     for (std::ptrdiff_t start = 0; start < n; start += kBlock) {
         const std::ptrdiff_t count = std::min(kBlock, n - start);
-        const float* pg = io.p_geo + start;
-        const float* gs = io.safe + start;
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            const float g = finite(gs[c]) ? gs[c] : 0.0f;  // only non-finite when pg == 1
-            scale[c] = 1.0f - pg[c];
-            lethal[c] = pg[c] + scale[c] * m.lethal_mass;
-            geo[c] = b * g;
-            taken[c] = std::min(lethal[c], tail);
-            tail_cost[c] = taken[c];
+        const CellInputs block{io.p_geo + start, io.safe + start, io.elevation + start};
+        if (!classes.by_slope()) {
+            block_values(models.back(), count, block, values);
+            write_block(models.back(), start, count, io, values);
+            continue;
         }
-        for (std::size_t k = 0; k < m.atom_mass.size(); ++k) {  // the tail, most expensive atoms first
-            const float mass = m.atom_mass[k], cost = m.atom_cost[k];
-            for (std::ptrdiff_t c = 0; c < count; ++c) {
-                const float t = std::min(scale[c] * mass, tail - taken[c]);
-                const float used = taken[c] < tail ? t : 0.0f;  // past the tail: adds exactly 0
-                tail_cost[c] += used * (cost + geo[c]);
-                taken[c] += used;
+        classes.priors_of_slopes(io.slope + start, count, bins);
+        // The slope of a plane fit is smooth: a block's bins come in runs, each priced in place
+        // under its prior; where noise breaks them into many short runs, gather each bin's cells.
+        std::ptrdiff_t runs = 1;
+        for (std::ptrdiff_t c = 1; c < count; ++c) runs += bins[c] != bins[c - 1] ? 1 : 0;
+        if (runs * kShortRun <= count) {
+            for (std::ptrdiff_t from = 0; from < count;) {
+                std::ptrdiff_t to = from + 1;
+                while (to < count && bins[to] == bins[from]) ++to;
+                const PriorCellModel& model = models[bins[from]];
+                const CellInputs run{block.p_geo + from, block.safe + from, block.elevation + from};
+                block_values(model, to - from, run, values);
+                write_block(model, start + from, to - from, io, values);
+                from = to;
             }
+            continue;
         }
-        // The outputs, at most two selects per loop: GCC does not vectorise loops with more.
-        const float* z = io.elevation + start;
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            const float g0 = finite(gs[c]) ? gs[c] : 0.0f;
-            mean_cost[c] = lethal[c] + scale[c] * (class_part + b * g0 * m.safe_mass);
+        std::ptrdiff_t in_bin[kMaxPriors] = {};
+        for (std::ptrdiff_t c = 0; c < count; ++c) ++in_bin[bins[c]];
+        std::ptrdiff_t first[kMaxPriors + 1] = {};
+        for (std::size_t b = 0; b < models.size(); ++b) first[b + 1] = first[b] + in_bin[b];
+        std::ptrdiff_t next[kMaxPriors];
+        std::copy(first, first + models.size(), next);
+        for (std::ptrdiff_t c = 0; c < count; ++c) order[next[bins[c]]++] = static_cast<unsigned short>(c);
+        for (std::size_t b = 0; b < models.size(); ++b) {
+            const std::ptrdiff_t m = in_bin[b];
+            if (m == 0) continue;
+            const unsigned short* index = order + first[b];
+            for (std::ptrdiff_t i = 0; i < m; ++i) {
+                pg[i] = block.p_geo[index[i]];
+                gs[i] = block.safe[index[i]];
+                z[i] = block.elevation[index[i]];
+            }
+            block_values(models[b], m, {pg, gs, z}, values);
+            scatter_block(models[b], start, index, m, io, values);
         }
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            // Unseen cells are unknown unless the geometry is (eq. 5's unknown stays unknown).
-            const bool known = finite(z[c]) & finite(pg[c]) & ((pg[c] == 1.0f) | finite(gs[c]));
-            known_flag[c] = known ? 1.0f : 0.0f;
-        }
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            risk_value[c] = std::min(tail_cost[c] / std::max(taken[c], 1e-12f), 1.0f);
-        }
-        const auto write = [&](float* out, const float* value) {
-            for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = known_flag[c] != 0.0f ? value[c] : kNaN;
-        };
-        for (std::ptrdiff_t c = 0; c < count; ++c) {
-            lethal[c] = 1.0f - lethal[c];  // now P(traversable)
-            mean_cost[c] = std::min(mean_cost[c], 1.0f);
-        }
-        write(io.traversable, lethal);
-        write(io.expected, mean_cost);
-        write(io.risk, risk_value);
-        const auto constant = [&](float* out, float value) {
-            for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = known_flag[c] != 0.0f ? value : kNaN;
-        };
-        constant(io.sem_mean, m.mean);
-        constant(io.sem_std, m.std_dev);
     }
 }
 
