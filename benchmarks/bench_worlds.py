@@ -1,4 +1,4 @@
-"""Multi-world evaluation as a benchmark: the pipeline on 16 simulated worlds, three segmenters.
+"""Multi-world evaluation as a benchmark: the pipeline on 22 simulated worlds, three segmenters.
 
 Figures (``hybridtrav.evaluation.worlds``; definitions in docs/lethal.md and the module docstring):
 per segmenter, the mean and worst true-obstacle recall and false lethal share on the cells seen by
@@ -7,8 +7,8 @@ and the planned path's cost over the true-map optimum; and the wall time of the 
 (simulation of uncached worlds included), run at ``nice -n 10`` on the shared 2-core machine.
 
 The worlds are the seeds of record (``evaluation/worlds.py``): 4 investigation worlds, 6 held out
-until 2026-12-16 and 6 fresh held-out ones (simulated and scored once, after the session-3 changes),
-aggregated per group. The same evaluation is the command ``hybridtrav evaluate-worlds``.
+until 2026-12-16, 6 held out until 2026-12-17 and 6 fresh held-out ones (simulated at the start of
+session 4, scored once in its final run), aggregated per group. The same evaluation is the command ``hybridtrav evaluate-worlds``.
 ``--quick`` (and ``make bench`` with quick set): 2 worlds x 10 frames, oracle and geometry only.
 The full run writes the per-world tables to ``benchmarks/results/worlds.md`` and the plot to
 ``docs/images/worlds_recall_false_lethal.png``. Run alone with
@@ -87,9 +87,14 @@ def rows_of(results, time_note: str = "") -> list[dict]:
 def run(ctx) -> list[dict]:
     results = evaluate(ctx.quick)
     if not ctx.quick:
-        (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
+        (HERE / "results" / "worlds.md").write_text(tables(results))
         results.plot(PLOT)
     return rows_of(results)
+
+
+def tables(results) -> str:
+    """benchmarks/results/worlds.md: per-world tables, the cause breakdown and the oracle's miss kinds."""
+    return results.markdown() + "\n" + results.breakdown_markdown() + "\n" + results.miss_kinds_markdown()
 
 
 def record(rows: list[dict]) -> None:
@@ -110,7 +115,7 @@ def record(rows: list[dict]) -> None:
 
 def write_docs(results, time_note: str = "") -> None:
     """benchmarks/results/worlds.md (tables), the plot in docs/images/, worlds.json and RESULTS.md."""
-    (HERE / "results" / "worlds.md").write_text(results.markdown() + "\n" + results.breakdown_markdown())
+    (HERE / "results" / "worlds.md").write_text(tables(results))
     results.plot(PLOT)
     record(rows_of(results, time_note))
 
@@ -154,6 +159,7 @@ def main() -> None:
         write_docs(results, args.time_note)
     print(results.markdown())
     print(results.breakdown_markdown())
+    print(results.miss_kinds_markdown())
     print(f"total {time.perf_counter() - start:.0f} s")
 
 

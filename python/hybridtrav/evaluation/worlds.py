@@ -14,6 +14,9 @@ Scores on the last frame's map (all on the same cells for every segmenter of a w
 * **recall** (true-obstacle recall): share of truly lethal cells with a map-lethal cell (fused cost
   >= 1) within ``margin``; **false lethal**: share of true free cells (farther than ``margin`` from
   every truly lethal node) that the map marks lethal (``evaluation.py``'s definitions);
+* **miss kinds** on the LIDAR + camera cells (``evaluation/worlds_misses.py``): lethal by class, by
+  a step whose lethal part the map never saw, by a step it saw, by slope, each with the median
+  excess of the truth over its limit (reported only; the recall counts every miss);
 * **misses** by ``true class/truth cause`` (cause: ``class`` = lethal by its class, ``step``,
   ``slope``) and **false lethal** by ``true class/map cause`` (``semantic``, ``step``, ``slope``,
   ``roughness``), counted on the LIDAR cells;
@@ -34,21 +37,25 @@ import numpy as np
 
 from hybridtrav.evaluation.worlds_drives import (  # noqa: F401  (re-exported)
     DEFAULT_CACHE, SEGMENTERS, CachingSegmenter, cached_masks, run_drive, segmenter_for, sequence_for,
-    truth_of_world)
+    truth_of_world, world_truth)
 
 log = logging.getLogger(__name__)
 
 # Seeds of record (never 0, the demo's world). The investigation seeds were looked at while fixing
 # the definition of lethal (docs/lethal.md). The first held-out seeds were held out until the run of
-# 2026-12-16 and looked at afterwards (session 3, planning failures); the fresh ones were simulated
-# and scored once, after the session-3 changes were final.
+# 2026-12-16 and looked at afterwards (session 3, planning failures); the session-3 fresh ones were
+# simulated and scored once after the session-3 changes (and looked at in session 4: world 113's
+# plan). The session-4 held-out seeds were simulated (drives and ERFNet masks, nothing scored) at
+# the start of session 4 and scored once, in its final run (the risk work's seeds 101-104, 131,
+# 137, 139, 149 are not among them).
 INVESTIGATION_SEEDS = (11, 23, 37, 41)
 FIRST_HELDOUT_SEEDS = (5, 17, 29, 53, 61, 73)
 FRESH_HELDOUT_SEEDS = (83, 89, 97, 107, 113, 127)
-HELDOUT_SEEDS = FIRST_HELDOUT_SEEDS + FRESH_HELDOUT_SEEDS
+SESSION4_HELDOUT_SEEDS = (151, 157, 163, 167, 173, 179)
+HELDOUT_SEEDS = FIRST_HELDOUT_SEEDS + FRESH_HELDOUT_SEEDS + SESSION4_HELDOUT_SEEDS
 ALL_SEEDS = INVESTIGATION_SEEDS + HELDOUT_SEEDS
 SEED_GROUPS = {"investigation": INVESTIGATION_SEEDS, "held-out 12-16 (seen since)": FIRST_HELDOUT_SEEDS,
-               "fresh held-out": FRESH_HELDOUT_SEEDS}
+               "held-out 12-17 (seen since)": FRESH_HELDOUT_SEEDS, "fresh held-out": SESSION4_HELDOUT_SEEDS}
 QUICK_SEEDS = (11, 23)
 
 
@@ -74,14 +81,15 @@ class WorldRow:
     lidar_camera: CellScore
     misses: dict[str, int] = field(default_factory=dict)
     false_lethal_causes: dict[str, int] = field(default_factory=dict)
+    miss_kinds: dict = field(default_factory=dict)  # worlds_misses.classify_misses on the L+C cells
     plan: dict = field(default_factory=dict)
     seconds: float = 0.0
     group: str = ""  # the seed group it belongs to (SEED_GROUPS), "" for none
 
 
-def truth_on_grid(truth, grid) -> dict[str, np.ndarray]:
-    """The truth rasters at the map's cell centres (nearest node): lethal, near-lethal band inputs, cost,
-    class id and cause (0 free, 1 class, 2 step, 3 slope)."""
+def truth_on_grid(truth, grid, heights: Optional[np.ndarray] = None) -> dict[str, np.ndarray]:
+    """The truth rasters at the map's cell centres (nearest node): lethal, cost, class id, cause (0 free,
+    1 class, 2 step, 3 slope), step (m), slope (deg) and, with the world's node ``heights``, height."""
     from hybridtrav.evaluation.scoring import cell_centres
 
     x, y = cell_centres(grid)
@@ -91,8 +99,12 @@ def truth_on_grid(truth, grid) -> dict[str, np.ndarray]:
     limits = truth.limits
     cause = np.where(truth.semantic_cost >= 1.0, 1, np.where(truth.step_m > limits.max_step_m, 2,
                      np.where(truth.slope_deg > limits.max_slope_deg, 3, 0)))
-    return {"lethal": truth.lethal[row, col], "cost": truth.cost[row, col], "class_id": truth.class_id[row, col],
-            "cause": cause[row, col], "row": row, "col": col}
+    out = {"lethal": truth.lethal[row, col], "cost": truth.cost[row, col], "class_id": truth.class_id[row, col],
+           "cause": cause[row, col], "step": truth.step_m[row, col], "slope": truth.slope_deg[row, col],
+           "row": row, "col": col}
+    if heights is not None:
+        out["height"] = np.asarray(heights)[row, col]
+    return out
 
 
 def _dilate(mask: np.ndarray, cells: int) -> np.ndarray:
@@ -146,8 +158,11 @@ def map_causes(grid, geometric) -> np.ndarray:
     return cause
 
 
-def score_world(grid, on_grid: dict, camera_seen: np.ndarray, geometric, margin: float = 0.2) -> dict:
-    """Both cell sets' scores plus the miss and false-lethal breakdowns (on the LIDAR cells)."""
+def score_world(grid, on_grid: dict, camera_seen: np.ndarray, geometric, margin: float = 0.2,
+                limits=None) -> dict:
+    """Both cell sets' scores plus the miss and false-lethal breakdowns (on the LIDAR cells) and, when
+    ``on_grid`` has the true heights and ``limits`` (the truth's RobotLimits) is given, the miss kinds
+    on the LIDAR + camera cells."""
     margin_cells = int(round(margin / grid.resolution))
     fused = np.array(grid["fused_cost"])
     lidar = np.isfinite(np.array(grid["geometric_cost"]))
@@ -163,6 +178,13 @@ def score_world(grid, on_grid: dict, camera_seen: np.ndarray, geometric, margin:
     scores["misses"] = _count(on_grid["class_id"][missed],
                               np.vectorize(_TRUTH_CAUSES.get)(on_grid["cause"][missed]) if missed.any() else np.array([]))
     scores["false_lethal_causes"] = _count(on_grid["class_id"][false], causes[false])
+    if "height" in on_grid and limits is not None:
+        from hybridtrav.evaluation.worlds_misses import classify_misses
+        from hybridtrav.sim.ground_truth import window_half_width
+
+        half = window_half_width(geometric.step_first_radius, grid.resolution)
+        known = np.isfinite(np.array(grid["elevation"]))
+        scores["miss_kinds"] = classify_misses(missed & camera_seen, on_grid, known, limits, half)
     return scores
 
 
@@ -202,7 +224,7 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
     for seed in seeds:
         t_world = time.perf_counter()
         sequence = sequence_for(seed, frames, Path(cache_dir))
-        truth = truth_of_world(seed, robot)
+        truth, heights = world_truth(seed, robot)
         camera_seen = None
         for name in segmenters:
             if segmenter_seeds and name in segmenter_seeds and seed not in segmenter_seeds[name]:
@@ -210,16 +232,16 @@ def evaluate_worlds(seeds: Sequence[int], segmenters: Sequence[str] = SEGMENTERS
             t = time.perf_counter()
             grid, pose, config = run_drive(sequence, name, robot)
             geometric = config.robot_preset().geometric
-            on_grid = truth_on_grid(truth, grid)
+            on_grid = truth_on_grid(truth, grid, heights)
             if camera_seen is None and name != "none":
                 camera_seen = np.isfinite(np.array(grid["semantic_cost"]))
             seen = camera_seen if camera_seen is not None else np.zeros(grid.shape, dtype=bool)
-            scores = score_world(grid, on_grid, seen, geometric)
+            scores = score_world(grid, on_grid, seen, geometric, limits=truth.limits)
             planner = plan or footprint_planner(config)
             plan_row = plan_world(grid, pose, on_grid, truth, config, planner)
             rows.append(WorldRow(seed, name, seed in heldout, scores["lidar"], scores["lidar_camera"],
-                                 scores["misses"], scores["false_lethal_causes"], plan_row,
-                                 time.perf_counter() - t, group_of.get(seed, "")))
+                                 scores["misses"], scores["false_lethal_causes"], scores.get("miss_kinds", {}),
+                                 plan_row, time.perf_counter() - t, group_of.get(seed, "")))
             row = rows[-1]
             say(f"world {seed} {name}: recall {row.lidar_camera.recall:.3f} (LIDAR cells {row.lidar.recall:.3f}), "
                 f"false lethal {row.lidar_camera.false_lethal:.4f} ({row.lidar.false_lethal:.4f}), "

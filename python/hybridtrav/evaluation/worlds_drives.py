@@ -102,8 +102,15 @@ def run_drive(sequence: Path, segmenter: str, robot: str = "warthog"):
 
 def truth_of_world(seed: int, robot: str = "warthog"):
     """The world of ``seed`` and its truth under the current definition of lethal for ``robot``."""
+    return world_truth(seed, robot)[0]
+
+
+def world_truth(seed: int, robot: str = "warthog"):
+    """(truth, true node heights) of world ``seed`` for ``robot`` (see ``truth_of_world``); the heights
+    let the evaluation tell a miss the map could have seen from one it could not (worlds_misses.py)."""
     from hybridtrav.sim import generate_world
     from hybridtrav.sim.ground_truth import RobotLimits, traversability_truth
 
     world = generate_world(int(seed))
-    return traversability_truth(world, RobotLimits.from_robot(robot, world.terrain.resolution))
+    truth = traversability_truth(world, RobotLimits.from_robot(robot, world.terrain.resolution))
+    return truth, world.terrain.heights

@@ -175,6 +175,29 @@ class WorldsResults:
             lines.append(f"| {name} | {fmt(miss)} | {fmt(false)} |")
         return "\n".join(lines) + "\n"
 
+    def miss_kinds_markdown(self, segmenter: str = "oracle") -> str:
+        """Per world: the missed LIDAR + camera obstacle cells of ``segmenter`` by kind
+        (``evaluation/worlds_misses.py``), with the median excess of the truth over its limit."""
+        from hybridtrav.evaluation.worlds_misses import KINDS
+
+        rows = [r for r in self.rows if r.segmenter == segmenter and r.miss_kinds]
+        if not rows:
+            return ""
+        unit = {"step, unseen": "m", "step, seen": "m", "slope": "deg"}
+
+        def cell(kind_row, kind):
+            n, excess = kind_row["cells"], kind_row["median_excess"]
+            return f"{n}" if not n or excess is None else f"{n} (+{excess:.3f} {unit[kind]})"
+
+        lines = [f"Missed obstacle cells on LIDAR + camera cells, {segmenter}, by kind (median excess over the "
+                 "limit):", "", "| seed | missed / obstacle cells | " + " | ".join(KINDS) + " |",
+                 "|---|---:|" + "---:|" * len(KINDS)]
+        for r in rows:
+            missed = sum(r.miss_kinds[k]["cells"] for k in KINDS)
+            lines.append(f"| {r.seed}{'*' if r.heldout else ''} | {missed} / {r.lidar_camera.obstacle_cells} | "
+                         + " | ".join(cell(r.miss_kinds[k], k) for k in KINDS) + " |")
+        return "\n".join(lines) + "\n"
+
     def plot(self, path: Path) -> Path:
         """Recall and false lethal per world and segmenter (both cell sets) as a PNG."""
         import matplotlib
@@ -218,6 +241,7 @@ class WorldsResults:
         out_dir.mkdir(parents=True, exist_ok=True)
         written = {"json": out_dir / "worlds.json", "markdown": out_dir / "worlds.md", "plot": out_dir / "worlds.png"}
         written["json"].write_text(json.dumps(self.to_json(), indent=1, default=float) + "\n")
-        written["markdown"].write_text(self.markdown() + "\n" + self.breakdown_markdown())
+        written["markdown"].write_text(self.markdown() + "\n" + self.breakdown_markdown() + "\n" +
+                                       self.miss_kinds_markdown())
         self.plot(written["plot"])
         return written
