@@ -33,11 +33,13 @@ const char* kHvx = "horizontal_variance_x";
 const char* kHvy = "horizontal_variance_y";
 const char* kHvxy = "horizontal_variance_xy";
 const char* kTime = "time";
+const char* kCentreHeight = "centre_height";
+const char* kCentreOffset = "centre_offset";
 
 }  // namespace
 
 const std::vector<std::string>& ElevationMapper::layer_names() {
-    static const std::vector<std::string> names{kElevation, kVariance, kHvx, kHvy, kHvxy, kTime};
+    static const std::vector<std::string> names{kElevation, kVariance, kHvx, kHvy, kHvxy, kTime, kCentreHeight, kCentreOffset};
     return names;
 }
 
@@ -144,7 +146,8 @@ IntegrationStats ElevationMapper::integrate(const float* xyz, std::size_t n, con
         target.col_index = col_index_.data();
         target.elevation = map_.raw_data(kElevation);
         target.variance = map_.raw_data(kVariance);
-        target.other_layers = {map_.raw_data(kHvx), map_.raw_data(kHvy), map_.raw_data(kHvxy), map_.raw_data(kTime)};
+        target.other_layers = {map_.raw_data(kHvx),  map_.raw_data(kHvy),          map_.raw_data(kHvxy),
+                               map_.raw_data(kTime), map_.raw_data(kCentreHeight), map_.raw_data(kCentreOffset)};
         target.scan = scan_cells_.data();
         target.stamp = scan_stamp_;
         target.gate2 = frame.gate2;
@@ -167,6 +170,9 @@ std::size_t ElevationMapper::fuse_scan(double stamp, const Eigen::Vector3f& sens
     float* hvy = map_.raw_data(kHvy);
     float* hvxy = map_.raw_data(kHvxy);
     float* time = map_.raw_data(kTime);
+    float* centre_height = map_.raw_data(kCentreHeight);
+    float* centre_offset = map_.raw_data(kCentreOffset);
+    const auto resolution = static_cast<float>(map_.resolution());
     const auto gate2 = static_cast<float>(config_.fusion.mahalanobis_threshold * config_.fusion.mahalanobis_threshold);
     const auto min_var = static_cast<float>(config_.fusion.min_variance);
     const auto max_var = static_cast<float>(config_.fusion.max_variance);
@@ -184,13 +190,22 @@ std::size_t ElevationMapper::fuse_scan(double stamp, const Eigen::Vector3f& sens
         const float h = elevation[i], v = variance[i];
         const float dz = c.z - h;
         const float s = v + c.var;
+        const float scan_offset = std::sqrt(c.centre_d2) * resolution;
         if (!(std::isfinite(h) && std::isfinite(v))) {
             elevation[i] = c.z;
             variance[i] = std::clamp(c.var, min_var, max_var);
+            centre_height[i] = c.centre_z;
+            centre_offset[i] = scan_offset;
             ++stats.initialized_cells;
         } else if (dz * dz <= gate2 * s) {
             elevation[i] = h + (v / s) * dz;
             variance[i] = std::clamp(v * c.var / s, min_var, max_var);
+            // The same surface seen again: keep the point nearest to the centre of all its scans
+            // (`!(a >= b)` also replaces a NaN offset).
+            if (!(scan_offset >= centre_offset[i])) {
+                centre_height[i] = c.centre_z;
+                centre_offset[i] = scan_offset;
+            }
             ++stats.fused_cells;
         } else if (see_through && dz < 0.0f &&
                    ray_enters_below(i, rows, cols, start_row, start_col, sensor, c.z, h - clear_k * std::sqrt(v) - clear_margin)) {
@@ -198,6 +213,8 @@ std::size_t ElevationMapper::fuse_scan(double stamp, const Eigen::Vector3f& sens
             // gone (the visibility clean-up's rule applied to the ray's own end cell).
             elevation[i] = c.z;
             variance[i] = std::clamp(c.var, min_var, max_var);
+            centre_height[i] = c.centre_z;  // the old surface is gone, and its centre point with it
+            centre_offset[i] = scan_offset;
             ++stats.cleared_cells;
             ++stats.initialized_cells;
         } else {

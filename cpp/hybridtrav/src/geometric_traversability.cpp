@@ -109,7 +109,11 @@ void compute_geometric_traversability(GridMap& map, const GeometricConfig& confi
     const LayerMatrix& elevation = map.layer(layers.elevation);
 
     fit_local_planes(elevation, resolution, fit_half, config.min_valid_fraction, slope, roughness);
-    compute_step_height(elevation, windows, step);
+    if (map.has_layer(layers.centre_height)) {
+        compute_step_height(elevation, map.layer(layers.centre_height), windows, step);
+    } else {
+        compute_step_height(elevation, windows, step);
+    }
     // A step is not a slope (docs/lethal.md, rule 3): a plane fitted across a step reads a steep
     // "slope" and a large roughness on the flat ground up to fit_half cells beside it, which is the
     // step's business (rule 2, its own two cell rows). So where the plane-fit window holds a lethal

@@ -76,12 +76,21 @@ void accumulate(const float* xyz, std::size_t n, const ScanFrame& f, ScanCell* c
 
         const std::uint32_t i = row_offset[row] + col_index[col];
         ScanCell& c = cells[i];
+        const float fx = cx - static_cast<float>(col) - 0.5f, fy = cy - static_cast<float>(row) - 0.5f;
+        // Every point competes for the centre, also one the surface ignores (clearly below it).
+        const float d2 = fx * fx + fy * fy;
         if (c.stamp != stamp) {
             c.stamp = stamp;
             c.z = z;
             c.var = var;
+            c.centre_z = z;
+            c.centre_d2 = d2;
             out.touched.push_back(i);
             continue;
+        }
+        if (d2 < c.centre_d2) {
+            c.centre_z = z;
+            c.centre_d2 = d2;
         }
         const float dz = z - c.z;
         const float s = c.var + var;

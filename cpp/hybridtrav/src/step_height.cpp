@@ -12,7 +12,9 @@
 
 namespace hybridtrav {
 
-void compute_step_height(const LayerMatrix& elevation, const StepWindows& windows, LayerMatrix& step) {
+namespace {
+
+void require_windows(const StepWindows& windows) {
     if (windows.first_half < 0 || windows.second_half < 0) {
         throw std::invalid_argument("step window half-widths must be >= 0");
     }
@@ -23,11 +25,15 @@ void compute_step_height(const LayerMatrix& elevation, const StepWindows& window
         throw std::invalid_argument("step critical cell number must be >= 1, got " +
                                     std::to_string(windows.critical_cells));
     }
+}
+
+/// The step of every cell from its first-window range `difference` (set to NaN where the
+/// elevation is unknown) and the second window's support count.
+void step_from_range(const LayerMatrix& elevation, const StepWindows& windows, LayerMatrix& difference,
+                     LayerMatrix& step) {
     const int rows = static_cast<int>(elevation.rows());
     const int cols = static_cast<int>(elevation.cols());
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    LayerMatrix difference;
-    sliding_range(elevation, windows.first_half, difference);
     for (Eigen::Index i = 0; i < elevation.size(); ++i) {
         if (!std::isfinite(elevation.data()[i])) difference.data()[i] = nan;  // unknown cells stay unknown
     }
@@ -50,6 +56,36 @@ void compute_step_height(const LayerMatrix& elevation, const StepWindows& window
             step(r, c) = std::max(std::min(own, tau), supported);
         }
     }
+}
+
+}  // namespace
+
+void compute_step_height(const LayerMatrix& elevation, const StepWindows& windows, LayerMatrix& step) {
+    require_windows(windows);
+    LayerMatrix difference;
+    sliding_range(elevation, windows.first_half, difference);
+    step_from_range(elevation, windows, difference, step);
+}
+
+void compute_step_height(const LayerMatrix& elevation, const LayerMatrix& centre_height, const StepWindows& windows,
+                         LayerMatrix& step) {
+    require_windows(windows);
+    if (centre_height.rows() != elevation.rows() || centre_height.cols() != elevation.cols()) {
+        throw std::invalid_argument("centre_height must have the elevation's shape (" +
+                                    std::to_string(elevation.rows()) + " x " + std::to_string(elevation.cols()) +
+                                    "), got " + std::to_string(centre_height.rows()) + " x " +
+                                    std::to_string(centre_height.cols()));
+    }
+    LayerMatrix centre(elevation.rows(), elevation.cols());
+    for (Eigen::Index i = 0; i < elevation.size(); ++i) {
+        const float h = elevation.data()[i], z = centre_height.data()[i];
+        centre.data()[i] = std::isfinite(h) && std::isfinite(z) ? z : h;  // unknown cells stay unknown
+    }
+    LayerMatrix difference, centre_difference;
+    sliding_range(elevation, windows.first_half, difference);
+    sliding_range(centre, windows.first_half, centre_difference);
+    difference = difference.cwiseMax(centre_difference);
+    step_from_range(elevation, windows, difference, step);
 }
 
 }  // namespace hybridtrav

@@ -46,7 +46,9 @@ struct IntegrationStats {
 class ElevationMapper {
 public:
     /// Layers of the map: elevation (m, map frame), variance (m^2), horizontal_variance_x/_y/_xy
-    /// (m^2), time (stamp of the last fusion, s). Snapshots add lower_bound, upper_bound, fused_elevation.
+    /// (m^2), time (stamp of the last fusion, s), centre_height (m: the point nearest to the cell
+    /// centre among those fused into its surface; the step filter reads it, docs/lethal.md) and
+    /// centre_offset (m: that point's horizontal distance from the centre). Snapshots add lower_bound, upper_bound, fused_elevation.
     static const std::vector<std::string>& layer_names();
 
     /// A map of config.length_x by config.length_y metres centred near `center`. Throws

@@ -44,6 +44,10 @@ float geometric_cost(float slope, float roughness, float step, const GeometricCo
 /// Names of the layers written by `compute_geometric_traversability`.
 struct GeometricLayers {
     std::string elevation = "elevation";
+    /// Read when the map has it (the elevation mapper writes it): the height at each cell's centre,
+    /// for the step's wheel window (step_height.hpp); without it the step is measured between
+    /// the cells' elevations only.
+    std::string centre_height = "centre_height";
     std::string slope = "slope";
     std::string roughness = "roughness";
     std::string step_height = "step_height";

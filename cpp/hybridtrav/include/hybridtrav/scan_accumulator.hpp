@@ -12,6 +12,13 @@
 //   S_xx v_y^2 - 2 S_xy v_x v_y + S_yy v_x^2   (S = roll/pitch block of the pose covariance).
 // Yaw does not change heights. Translation uncertainty enters through the motion update instead.
 //
+// Centre height: besides the surface, each cell keeps the height of the point nearest to its
+// centre. The surface is a mean over the whole cell (and the highest of several surfaces); across
+// a step's edge it mixes both levels and is the height of neither. The truth judges a step between
+// the heights *at* the cell centres (docs/lethal.md, rule 2), which the nearest point estimates
+// with the least of the mix: a step's face lies between two centres, and the densely hit face
+// pulls a whole-cell mean (or even a mean over a disc around the centre) towards the other level.
+//
 // Slope term: a cell's height is that of its centre, and a point lands off-centre and off its true
 // position; on terrain of slope g that adds g^2 x (horizontal variance). The slope is not known
 // when the point arrives, so a prior (fusion.slope_prior, per axis) stands in for it.
@@ -26,11 +33,13 @@
 
 namespace hybridtrav {
 
-/// Scratch record of one cell for the current scan (12 bytes, one cache line access per point).
+/// Scratch record of one cell for the current scan (20 bytes, one cache line access per point).
 struct ScanCell {
     std::uint32_t stamp = 0;  ///< scan id that wrote z/var; other ids mean "empty in this scan"
     float z = 0.0f;           ///< height of the highest surface seen in this scan
     float var = 0.0f;         ///< its variance
+    float centre_z = 0.0f;   ///< height of the scan's point nearest to the cell centre (see below)
+    float centre_d2 = 0.0f;  ///< its squared horizontal distance from the centre, in cells^2
 };
 
 /// Constants of one scan, prepared once (float for the hot loop).

@@ -31,4 +31,15 @@ struct StepWindows {
 /// Throws std::invalid_argument for negative half-widths, tau <= 0 or n_crit < 1.
 void compute_step_height(const LayerMatrix& elevation, const StepWindows& windows, LayerMatrix& step);
 
+/// As above, with the height at each cell's centre (the elevation mapper's centre_height: its
+/// point nearest to the centre): dh is the larger of the first-window ranges of the elevations
+/// and of the centre heights (NaN centre heights fall back to the elevation). The truth measures a
+/// step between the heights at the window's cell centres (docs/lethal.md, rule 2); across a step's
+/// edge a cell's elevation is a mean over both levels, which the multi-world evaluation found
+/// reading 0.21-0.27 m edges as 0.07-0.19 m. Taking the larger keeps every step the elevations
+/// show (an obstacle's top, which the centre point may miss). The layers must have the same shape
+/// (std::invalid_argument otherwise).
+void compute_step_height(const LayerMatrix& elevation, const LayerMatrix& centre_height, const StepWindows& windows,
+                         LayerMatrix& step);
+
 }  // namespace hybridtrav
