@@ -39,7 +39,8 @@ const char* kCentreOffset = "centre_offset";
 }  // namespace
 
 const std::vector<std::string>& ElevationMapper::layer_names() {
-    static const std::vector<std::string> names{kElevation, kVariance, kHvx, kHvy, kHvxy, kTime, kCentreHeight, kCentreOffset};
+    static const std::vector<std::string> names{kElevation, kVariance, kHvx,          kHvy,
+                                                kHvxy,      kTime,     kCentreHeight, kCentreOffset};
     return names;
 }
 
