@@ -72,6 +72,9 @@ def rows_of(results, time_note: str = "") -> list[dict]:
         rows.append({"figure": f"{name}: planned path cost / true-map optimum, mean",
                      "value": math.nan if p["cost_ratio_mean"] is None else round(p["cost_ratio_mean"], 3),
                      "unit": "x", "target": "<= 1.10 (oracle)"})
+        rows.append({"figure": f"{name}: planned path cost / optimum on the cells the map knows, mean",
+                     "value": math.nan if p["cost_ratio_known_mean"] is None else round(p["cost_ratio_known_mean"], 3),
+                     "unit": "x", "note": "diagnostic: the issue's optimum may cross ground the LIDAR never saw"})
         for group in results.groups:  # per seed group: the L+C figures the targets are on, and plans
             g = results.aggregate(name, group=group)
             c, gp = g["lidar_camera"], g["plan"]

@@ -6,6 +6,11 @@ every segmenter, and the planned path judged on the *true* cost map.
   it), and whose exact footprint is free on the true map (``planning.goal.goal_ahead``);
 * ``true_path``: whether the planner finds a path on the true cost map between them; its cost is
   the optimum the planned path is compared with;
+* ``cost_ratio_known``: the same ratio against the optimum planned on the true costs of the cells the
+  map knows (a finite ``fused_cost``; the others unknown, as on the map): the issue's optimum may
+  cross ground the robot never saw, which no planner on the map may drive through; this one
+  separates the search's and the map's costs' share of the excess from the map's coverage
+  (reported beside, not instead);
 * the planned path (on ``fused_cost``) and the optimal one are both re-costed on the true map with the
   planner's own step cost (``distance * (1 + cost_weight * mean true cost under the oriented
   footprint)``, ``true_cost_of_poses``), and the planned path's points on truly lethal cells are
@@ -84,8 +89,10 @@ def plan_world(grid, pose: tuple[float, float, float], on_grid: dict, truth, con
     seen = np.isfinite(np.array(grid["geometric_cost"]))
     _set_layer(grid, "true_cost", true_cost)
     _set_layer(grid, "true_cost_seen", np.where(seen, true_cost, np.nan))
+    _set_layer(grid, "true_cost_known", np.where(np.isfinite(np.array(grid["fused_cost"])), true_cost, np.nan))
     row: dict = {"status": "no goal", "true_path": False, "true_reason": "no goal", "goal_xy": None,
-                 "length_m": None, "cost_ratio": None, "points_on_true_lethal": None, "poses_blocked_on_truth": None}
+                 "length_m": None, "cost_ratio": None, "cost_ratio_known": None, "points_on_true_lethal": None,
+                 "poses_blocked_on_truth": None}
     if not grid.contains_position(pose[0], pose[1]):
         row["status"] = row["true_reason"] = "robot outside the map"
         return row
@@ -104,9 +111,13 @@ def plan_world(grid, pose: tuple[float, float, float], on_grid: dict, truth, con
     row["length_m"] = float(path.length)
     row["points_on_true_lethal"] = int(on_grid["lethal"][cells[:, 0], cells[:, 1]].sum())
     row["poses_blocked_on_truth"] = int(blocked.sum())
-    if optimal.ok:
-        best_means, _ = footprint_means(grid, true_cost, optimal.poses, settings)
-        planned = true_cost_of_poses(path.positions, means, settings.cost_weight)
-        best = true_cost_of_poses(optimal.positions, best_means, settings.cost_weight)
-        row["cost_ratio"] = planned / best if best > 0 else None
+    planned = true_cost_of_poses(path.positions, means, settings.cost_weight)
+    # Unknown cells make the optimal (unweighted) search slow: 10x the configured budget for this one.
+    budget = footprint_planner(config, heuristic_weight=1.0, max_expansions=10 * optimal_plan.settings.max_expansions)
+    known_optimum = budget(grid, "true_cost_known", pose, goal)
+    for key, best_path in (("cost_ratio", optimal), ("cost_ratio_known", known_optimum)):
+        if best_path.ok:
+            best_means, _ = footprint_means(grid, true_cost, best_path.poses, settings)
+            best = true_cost_of_poses(best_path.positions, best_means, settings.cost_weight)
+            row[key] = planned / best if best > 0 else None
     return row

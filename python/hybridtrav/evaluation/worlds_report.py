@@ -87,7 +87,8 @@ class WorldsResults:
                        "success_rate": len(ok) / len(with_path) if with_path else None,
                        "points_on_true_lethal": int(sum(r.plan.get("points_on_true_lethal") or 0 for r in rows)),
                        "cost_ratio_mean": _nanmean([r.plan.get("cost_ratio") for r in ok]),
-                       "cost_ratio_worst": _extreme([r.plan.get("cost_ratio") for r in ok], max)}
+                       "cost_ratio_worst": _extreme([r.plan.get("cost_ratio") for r in ok], max),
+                       "cost_ratio_known_mean": _nanmean([r.plan.get("cost_ratio_known") for r in ok])}
         return out
 
     def targets(self, segmenter: str = "oracle") -> dict:
@@ -130,20 +131,23 @@ class WorldsResults:
         for name in self.segmenters:
             lines += [f"**{name}**", "",
                       "| seed | recall L+C % | false L+C % | recall LIDAR % | false LIDAR % | obstacle cells L+C / LIDAR"
-                      " | plan | points on true lethal | cost / optimum |",
-                      "|---|---:|---:|---:|---:|---:|---|---:|---:|"]
+                      " | plan | points on true lethal | cost / optimum | cost / optimum on known cells |",
+                      "|---|---:|---:|---:|---:|---:|---|---:|---:|---:|"]
             for r in (r for r in self.rows if r.segmenter == name):
                 ratio = r.plan.get("cost_ratio")
                 ratio_text = "-" if ratio is None else f"{ratio:.3f}"
+                known = r.plan.get("cost_ratio_known")
+                known_text = "-" if known is None else f"{known:.3f}"
                 plan = r.plan.get("status") if r.plan.get("true_path") else f"{r.plan.get('status')} (truth: {r.plan.get('true_reason')})"
                 lines.append(f"| {r.seed}{'*' if r.heldout else ''} | {pct(r.lidar_camera.recall)} | "
                              f"{pct(r.lidar_camera.false_lethal)} | {pct(r.lidar.recall)} | {pct(r.lidar.false_lethal)} | "
                              f"{r.lidar_camera.obstacle_cells} / {r.lidar.obstacle_cells} | {plan} | "
-                             f"{r.plan.get('points_on_true_lethal', '-')} | {ratio_text} |")
+                             f"{r.plan.get('points_on_true_lethal', '-')} | {ratio_text} | {known_text} |")
             lines.append("")
         lines += ["| segmenter | worlds | recall L+C mean / worst % | false L+C mean / worst % | recall LIDAR mean / worst %"
-                  " | false LIDAR mean / worst % | plan success | points on true lethal | cost / optimum mean |",
-                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+                  " | false LIDAR mean / worst % | plan success | points on true lethal | cost / optimum mean"
+                  " | cost / optimum on known cells mean |",
+                  "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for name in self.segmenters:
             splits = [("all", None, None)] + ([(g, None, g) for g in self.groups] if self.groups else
                                               [("held-out", True, None), ("investigation", False, None)])
@@ -151,12 +155,13 @@ class WorldsResults:
                 a = self.aggregate(name, held, group)
                 c, li, p = a["lidar_camera"], a["lidar"], a["plan"]
                 ratio = "-" if p["cost_ratio_mean"] is None else f"{p['cost_ratio_mean']:.3f}"
+                seen = "-" if p["cost_ratio_known_mean"] is None else f"{p['cost_ratio_known_mean']:.3f}"
                 lines.append(
                     f"| {name} ({label}) | {a['worlds']} | {pct(c['recall_mean'])} / {pct(c['recall_worst'])} | "
                     f"{pct(c['false_lethal_mean'])} / {pct(c['false_lethal_worst'])} | {pct(li['recall_mean'])} / "
                     f"{pct(li['recall_worst'])} | {pct(li['false_lethal_mean'])} / {pct(li['false_lethal_worst'])} | "
                     f"{p['success']} / {p['worlds_with_true_path']} | {p['points_on_true_lethal']} | "
-                    f"{ratio} |")
+                    f"{ratio} | {seen} |")
         return "\n".join(lines) + "\n"
 
     def breakdown_markdown(self, top: int = 6) -> str:
