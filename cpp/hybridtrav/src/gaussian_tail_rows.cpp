@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <cstring>
 
+#include "vector_clones.hpp"
+
 namespace hybridtrav {
 namespace {
 
@@ -33,7 +35,7 @@ inline float exp_negative(float y) {
 
 }  // namespace
 
-void gaussian_upper_tail_row(const float* z, float* out, int n) {
+HYBRIDTRAV_VECTOR_CLONES void gaussian_upper_tail_row(const float* z, float* out, int n) {
     constexpr float kInvSqrt2 = 0.707106781f;
     for (int i = 0; i < n; ++i) {
         const float value = z[i];

@@ -12,6 +12,7 @@
 #include "hybridtrav/uncertainty_windows.hpp"
 #include "exceedance_screen.hpp"
 #include "lethal_definition_rows.hpp"
+#include "vector_clones.hpp"
 
 namespace hybridtrav {
 namespace {
@@ -58,7 +59,7 @@ constexpr float kNeedsTan = -2.0f;  // a slope near its limit: its tan and then 
 
 // The three exceedances of one row: screened in vectorised loops, then the tail (or a tan, for a
 // slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats.
-void exceedance_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
+HYBRIDTRAV_VECTOR_CLONES void exceedance_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
                     const float* __restrict step, const UncertaintyWindowRow& windows, float* __restrict p_slope,
                     float* __restrict p_rough, float* __restrict p_step, float* __restrict scratch) {
     float* __restrict var_g = scratch;
@@ -96,7 +97,7 @@ void exceedance_row(const Limits l, int cols, const float* __restrict slope, con
 // P_lethal and the safe cost of one row. Branch-free, every operation unconditional and at most two
 // selects per loop (GCC leaves loops with more scalar), so that the loops vectorise; the float
 // operations are those of one cell at a time, in the same order. `scratch` holds 2 cols floats.
-void combine_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
+HYBRIDTRAV_VECTOR_CLONES void combine_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
                  const float* __restrict step, const float* __restrict p_slope, const float* __restrict p_rough,
                  const float* __restrict p_step, float* __restrict p_lethal, float* __restrict safe,
                  float* __restrict scratch) {

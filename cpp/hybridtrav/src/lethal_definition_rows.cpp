@@ -13,6 +13,7 @@
 #include "exceedance_screen.hpp"
 #include "hybridtrav/gaussian_tail.hpp"
 #include "hybridtrav/gaussian_tail_rows.hpp"
+#include "vector_clones.hpp"
 
 namespace hybridtrav::detail {
 namespace {
@@ -28,7 +29,7 @@ inline float clean_variance(float v) { return v > 0.0f ? std::min(v, kFloatMax) 
 // the chosen one, per cell: where they agree in sign the smaller in size (the backward one on a tie),
 // 0 where they disagree (a ridge or a trough: the ground under the cell is level), the known one
 // where only one is (NaN where neither). At most two selects per loop, so that GCC vectorises them.
-void gentler(int cols, const float* __restrict f, const float* __restrict b, const float* __restrict vf,
+HYBRIDTRAV_VECTOR_CLONES void gentler(int cols, const float* __restrict f, const float* __restrict b, const float* __restrict vf,
              const float* __restrict vb, float* __restrict g, float* __restrict v) {
     // (one store per loop, each value loaded into a local first: GCC if-converts a chain of selects
     // feeding one store, not selects feeding two, nor a select between two array elements)
@@ -60,7 +61,7 @@ float filter_lethal(float p_slope, float p_rough, float p_step, float z_step) {
 
 // (the limits by value: through a reference every store in the row loops could alias them, and GCC
 // would reload them instead of vectorising)
-void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, const LayerMatrix& variance,
+HYBRIDTRAV_VECTOR_CLONES void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, const LayerMatrix& variance,
                     const DefinitionRow& io, float* scratch) {
     const int rows = static_cast<int>(elevation.rows()), cols = static_cast<int>(elevation.cols());
     const int h = l.half, row = io.row;

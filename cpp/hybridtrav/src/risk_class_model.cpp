@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "vector_clones.hpp"
+
 namespace hybridtrav::detail {
 namespace {
 
@@ -76,7 +78,7 @@ ClassMoments RiskClassModel::moments(const float* q) const {
     return m;
 }
 
-void RiskClassModel::priors_of_slopes(const float* slope, std::ptrdiff_t n, unsigned char* out) const {
+HYBRIDTRAV_VECTOR_CLONES void RiskClassModel::priors_of_slopes(const float* slope, std::ptrdiff_t n, unsigned char* out) const {
     const auto pooled = static_cast<unsigned char>(priors_.size() - 1);
     if (!by_slope()) {
         std::fill(out, out + n, pooled);

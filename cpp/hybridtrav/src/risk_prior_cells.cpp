@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "vector_clones.hpp"
+
 namespace hybridtrav::detail {
 namespace {
 
@@ -29,7 +31,7 @@ struct CellInputs {
     const float* elevation;
 };
 
-void block_values(const PriorCellModel& m, std::ptrdiff_t count, const CellInputs in, BlockValues& v) {
+HYBRIDTRAV_VECTOR_CLONES void block_values(const PriorCellModel& m, std::ptrdiff_t count, const CellInputs in, BlockValues& v) {
     const float a = m.semantic_weight, b = 1.0f - a, tail = m.tail;
     const float class_part = a * m.safe_cost_sum;  // wa * sum q_k t_k, as the cell loop forms it
     const float* pg = in.p_geo;
@@ -75,7 +77,7 @@ void block_values(const PriorCellModel& m, std::ptrdiff_t count, const CellInput
 }
 
 // Writes a block's values into cells start + [0, count).
-void write_block(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t count, const PriorCellLayers& io,
+HYBRIDTRAV_VECTOR_CLONES void write_block(const PriorCellModel& m, std::ptrdiff_t start, std::ptrdiff_t count, const PriorCellLayers& io,
                  const BlockValues& v) {
     const auto write = [&](float* out, const float* value) {
         for (std::ptrdiff_t c = 0; c < count; ++c) out[start + c] = v.known_flag[c] != 0.0f ? value[c] : kNaN;

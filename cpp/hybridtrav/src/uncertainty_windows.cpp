@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "vector_clones.hpp"
+
 namespace hybridtrav {
 namespace {
 
@@ -62,7 +64,7 @@ void row_max_fixed(const float* start, int cols, float* __restrict out) {
     }
 }
 
-void row_max(const float* start, int cols, int h, float* out) {
+HYBRIDTRAV_VECTOR_CLONES void row_max(const float* start, int cols, int h, float* out) {
     switch (h) {
         case 0: std::copy(start, start + cols, out); return;
         case 1: row_max_fixed<1>(start, cols, out); return;
@@ -89,7 +91,7 @@ void rows_max_fixed(const float* const* rows, int cols, float* __restrict out) {
 }
 
 // out[c] = max over the rows [center - h, center + h] (clipped to [0, rows)) of ring rows.
-void column_max(RowRing& ring, int center, int h, int rows, int cols, float* out) {
+HYBRIDTRAV_VECTOR_CLONES void column_max(RowRing& ring, int center, int h, int rows, int cols, float* out) {
     const int first = std::max(0, center - h), last = std::min(rows - 1, center + h);
     const float* sources[9];
     const int n = last - first + 1;
@@ -112,11 +114,11 @@ void column_max(RowRing& ring, int center, int h, int rows, int cols, float* out
     }
 }
 
-void load(const float* src, int cols, float sign, float* dst) {
+HYBRIDTRAV_VECTOR_CLONES void load(const float* src, int cols, float sign, float* dst) {
     for (int c = 0; c < cols; ++c) dst[c] = finite_or_lowest(sign * src[c]);
 }
 
-void to_nan_if_unknown(float* values, int cols) {
+HYBRIDTRAV_VECTOR_CLONES void to_nan_if_unknown(float* values, int cols) {
     for (int c = 0; c < cols; ++c) values[c] = values[c] == kLowest ? kNaN : values[c];
 }
 
