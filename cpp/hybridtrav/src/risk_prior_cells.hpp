@@ -7,8 +7,9 @@
 // fusion; here the cells of a block walk the classes together (classes outer, cells inner), an atom
 // that the tail no longer needs adding exactly 0, so that the loops vectorise (and the walk stops
 // when every cell's tail is full). A block whose cells fall in several slope bins is walked run by
-// run of equal bins (the plane fit's slope is smooth), or, where the runs are short, with each bin's
-// cells gathered; each walks its own prior's classes. The
+// run of equal bins (the plane fit's slope is smooth), or, where the runs are short, with each cell's
+// prior looked up per cell (an AVX2 permute, at most 8 priors) or else each bin's cells gathered;
+// each walks its own prior's classes. The
 // float operations and their order are those of risk_fusion.cpp's cell loop, so the results are the
 // same bit for bit (tested).
 
