@@ -9,10 +9,25 @@
 #include <cmath>
 #include <limits>
 
+#include "hybridtrav/gaussian_tail.hpp"
+
 namespace hybridtrav::detail {
 
 /// Marks a cell whose probability is gaussian_upper_tail(z) of the z the screen wrote.
 inline constexpr float kNeedsTail = -1.0f;
+/// Marks a slope near its limit: its tan and then the tail (exceed_from_variance).
+inline constexpr float kNeedsTan = -2.0f;
+
+/// P(x > limit) for x ~ N(mean, var) without a square root or a tail evaluation for values more than
+/// 8 sd from the limit: the hot-loop form of exceed_probability, with the tabulated tail
+/// (gaussian_tail.hpp, within 4e-8 of erfc) instead of std::erfc.
+inline float exceed_from_variance(float mean, float var, float limit) {
+    if (std::isnan(mean)) return std::numeric_limits<float>::quiet_NaN();
+    const float d = limit - mean;
+    if (!(var > 0.0f) || !std::isfinite(var)) return d < 0.0f ? 1.0f : 0.0f;
+    if (d * d > 64.0f * var) return d > 0.0f ? 0.0f : 1.0f;
+    return gaussian_upper_tail(d / std::sqrt(var));
+}
 
 /// The probability, or kNeedsTail where the tail must be evaluated at `z` (= (limit - mean) /
 /// sqrt(var)); var <= 0 or not finite: the hard threshold (mean > limit); more than 8 sd from the

@@ -32,39 +32,33 @@ LayerMatrix& output(GridMap& map, const char* name) {
     return map.layer(name);
 }
 
-// P(x > limit) for x ~ N(mean, var) without a square root or a tail evaluation for values more than
-// 8 sd from the limit: the hot-loop form of exceed_probability, with the tabulated tail
-// (gaussian_tail.hpp, within 4e-8 of erfc) instead of std::erfc.
-inline float exceed_from_variance(float mean, float var, float limit) {
-    if (std::isnan(mean)) return kNaN;
-    const float d = limit - mean;
-    if (!(var > 0.0f) || !std::isfinite(var)) return d < 0.0f ? 1.0f : 0.0f;
-    if (d * d > 64.0f * var) return d > 0.0f ? 0.0f : 1.0f;
-    return gaussian_upper_tail(d / std::sqrt(var));
-}
-
 // The robot's limits and the spreads' scale factors, passed by value so that the row loops keep
 // them in registers (through references every store could alias them, as far as the compiler knows).
 struct Limits {
     float inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3;
-    // LethalEvent::kDefinition replaces the filter's step exceedance: its tail is evaluated only where
-    // it may decide (P >= 0.5, z <= kDecidingZ); elsewhere p_step keeps kNeedsTail and its z, for the
-    // few cells where the definition falls back on the filter's value (lethal_definition_rows.hpp).
+    // LethalEvent::kDefinition replaces the filter's step and slope exceedances: their tails are
+    // evaluated only where they may decide (P >= 0.5: step z <= kDecidingZ, slope within
+    // kDeferredSlopeMargin of its limit); elsewhere p_step keeps kNeedsTail and its z, p_slope
+    // kNeedsTan, for the few cells where the definition falls back on the filter's values
+    // (lethal_definition_rows.hpp).
     int defer_step_tails;
 };
 
 using detail::kNeedsTail;
 using detail::screened_exceedance;
-constexpr float kNeedsTan = -2.0f;  // a slope near its limit: its tan and then the tail
+using detail::exceed_from_variance;
+using detail::kNeedsTan;
 
 // The three exceedances of one row: screened in vectorised loops, then the tail (or a tan, for a
-// slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats.
+// slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats, `work` 3 cols ints.
 HYBRIDTRAV_VECTOR_CLONES void exceedance_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
                     const float* __restrict step, const UncertaintyWindowRow& windows, float* __restrict p_slope,
-                    float* __restrict p_rough, float* __restrict p_step, float* __restrict scratch) {
+                    float* __restrict p_rough, float* __restrict p_step, float* __restrict scratch,
+                    int* __restrict work) {
     float* __restrict var_g = scratch;
     float* __restrict z_rough = scratch + cols;
     float* __restrict z_step = scratch + 2 * cols;
+    int* __restrict deferred_slope = work + 2 * cols;
     const float* __restrict var_max = windows.var_max;
     for (int c = 0; c < cols; ++c) {
         // Slope: tan(s_crit) - tan(s) >= s_crit - s, so a slope more than 8 sd (of the gradient) below
@@ -73,6 +67,13 @@ HYBRIDTRAV_VECTOR_CLONES void exceedance_row(const Limits l, int cols, const flo
         const float ds = l.s_crit - slope[c];
         const int below = (ds > 0.0f) & (ds * ds > 64.0f * var_g[c]);
         p_slope[c] = below ? 0.0f : kNeedsTan;
+    }
+    for (int c = 0; c < cols; ++c) {
+        // (kDefinition: the filter's slope term is replaced where the definition's gradient is known,
+        // nearly everywhere; a slope clearly below its limit (P < 0.5) cannot decide the filter's
+        // P_lethal either, so its tan and tail wait for the few cells that read it)
+        const float ds = l.s_crit - slope[c];
+        deferred_slope[c] = ds > detail::kDeferredSlopeMargin ? l.defer_step_tails : 0;
     }
     for (int c = 0; c < cols; ++c) {
         const float r = roughness[c], v = std::max(var_max[c], 0.0f);
@@ -85,8 +86,30 @@ HYBRIDTRAV_VECTOR_CLONES void exceedance_row(const Limits l, int cols, const flo
         z_step[c] = spread < 0.0f ? 0.0f : var_h;
     }
     for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(step[c], z_step[c], l.h_crit, z_step[c]);
+    // The cells that need a tan or a tail, listed branch-free first: tested cell by cell, the three
+    // unpredictable branches per cell cost more than the row's vectorised loops together.
+    int* __restrict need = work;
+    int* __restrict listed_cells = work + cols;
+    for (int c = 0; c < cols; ++c) {  // (int selects, one per loop: they vectorise)
+        const int tail = p_step[c] == kNeedsTail ? 1 : 0;
+        const int deferred = z_step[c] > detail::kDecidingZ ? l.defer_step_tails : 0;
+        need[c] = tail & (deferred ^ 1);
+    }
+    for (int c = 0; c < cols; ++c) need[c] |= p_rough[c] == kNeedsTail ? 1 : 0;
+    for (int c = 0; c < cols; ++c) need[c] |= (p_slope[c] == kNeedsTan ? 1 : 0) & (deferred_slope[c] ^ 1);
+    int listed = 0;
+    for (int c = 0; c < cols; ++c) listed += need[c];
+    if (listed == 0) return;  // (kDefinition: the usual row)
+    listed = 0;
     for (int c = 0; c < cols; ++c) {
-        if (p_slope[c] == kNeedsTan) p_slope[c] = exceed_from_variance(std::tan(slope[c]), var_g[c], l.tan_crit);
+        listed_cells[listed] = c;
+        listed += need[c];
+    }
+    for (int i = 0; i < listed; ++i) {
+        const int c = listed_cells[i];
+        if (p_slope[c] == kNeedsTan && !deferred_slope[c]) {
+            p_slope[c] = exceed_from_variance(std::tan(slope[c]), var_g[c], l.tan_crit);
+        }
         if (p_rough[c] == kNeedsTail) p_rough[c] = gaussian_upper_tail(z_rough[c]);
         if (p_step[c] == kNeedsTail && !(l.defer_step_tails && z_step[c] > detail::kDecidingZ)) {
             p_step[c] = gaussian_upper_tail(z_step[c]);
@@ -206,6 +229,7 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     detail::DefinitionLimits definition_limits;
     definition_limits.h_crit = h_crit;
     definition_limits.tan_crit = tan_crit;
+    definition_limits.inv_sxx = inv_sxx;
     definition_limits.step_scale2 = step_scale2;
     definition_limits.ground_share = static_cast<float>(config.step_ground_share);
     definition_limits.run = static_cast<float>(fit_half * res);
@@ -213,15 +237,16 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     definition_limits.half = fit_half;
     const std::size_t per_column = 3 + (definition ? detail::kDefinitionScratchPerColumn : 0);
     std::vector<float> scratch(per_column * static_cast<std::size_t>(cols));
+    std::vector<int> work(3 * static_cast<std::size_t>(cols));
     const auto cell_row = [&](const UncertaintyWindowRow& windows) {
         const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
         const float *s = slope.data() + offset, *r = roughness.data() + offset, *h = step.data() + offset;
         float *ps = p_slope.data() + offset, *pr = p_rough.data() + offset, *ph = p_step.data() + offset;
-        exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph, scratch.data());
+        exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph, scratch.data(), work.data());
         combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
         if (definition) {  // after combine_row: the safe cost and which cells are known stay the filter's
             // (exceedance_row left the filter step's z in scratch[2 cols, 3 cols); combine_row used less)
-            const detail::DefinitionRow io{windows.row, &windows, pr, scratch.data() + 2 * cols, ps, ph, p_lethal.data() + offset};
+            const detail::DefinitionRow io{windows.row, &windows, s, pr, scratch.data() + 2 * cols, ps, ph, p_lethal.data() + offset};
             detail::definition_row(definition_limits, elevation, variance, io, scratch.data() + 3 * cols);
         }
     };

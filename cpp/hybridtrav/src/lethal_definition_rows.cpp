@@ -48,6 +48,13 @@ HYBRIDTRAV_VECTOR_CLONES void gentler(int cols, const float* __restrict f, const
     }
 }
 
+// The filter's slope exceedance of cell c, evaluated if it was deferred (as exceedance_row would).
+float filter_slope(const DefinitionLimits& l, const DefinitionRow& io, const float* old_slope, int c) {
+    if (old_slope[c] != kNeedsTan) return old_slope[c];
+    const float var_g = std::max(io.windows->var_max[c], 0.0f) * l.inv_sxx;
+    return exceed_from_variance(std::tan(io.filter_slope[c]), var_g, l.tan_crit);
+}
+
 // The filter's P_lethal of one cell, as combine_row (geometric_uncertainty.cpp) forms it, with its
 // step tail evaluated if it was deferred.
 float filter_lethal(float p_slope, float p_rough, float p_step, float z_step) {
@@ -135,6 +142,9 @@ HYBRIDTRAV_VECTOR_CLONES void definition_row(const DefinitionLimits l, const Lay
         const float filter = zc - zc == 0.0f ? old : kNaN;
         p_slope[c] = p == p ? p : filter;
     }
+    for (int c = 0; c < cols; ++c) {  // (the filter's deferred value where it stays: a few edge cells)
+        if (p_slope[c] == kNeedsTan) p_slope[c] = filter_slope(l, io, old_slope, c);
+    }
     // The wheel window's step (NaN where the cell's own elevation is unknown).
     float* __restrict range = f;
     float* __restrict var = b;
@@ -191,7 +201,7 @@ HYBRIDTRAV_VECTOR_CLONES void definition_row(const DefinitionLimits l, const Lay
     for (int c = 0; c < cols; ++c) fall_back += (known[c] == 0.0f) & (p_lethal[c] == p_lethal[c]) ? 1 : 0;
     for (int c = 0; fall_back > 0 && c < cols; ++c) {
         if (known[c] == 0.0f && p_lethal[c] == p_lethal[c]) {
-            p_lethal[c] = filter_lethal(old_slope[c], io.p_rough[c], old_step[c], io.z_filter_step[c]);
+            p_lethal[c] = filter_lethal(filter_slope(l, io, old_slope, c), io.p_rough[c], old_step[c], io.z_filter_step[c]);
         }
     }
 }

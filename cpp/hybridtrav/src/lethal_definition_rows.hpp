@@ -29,6 +29,7 @@ namespace hybridtrav::detail {
 struct DefinitionLimits {
     float h_crit = 0.2f;        ///< the robot's step limit (m)
     float tan_crit = 0.5f;      ///< tan of its slope limit
+    float inv_sxx = 1.0f;       ///< the plane fit's 1 / Sxx (the filter's gradient variance per height variance)
     float step_scale2 = 0.125f; ///< 1 / (2 s^2), s the bounds' sigma factor
     float ground_share = 1.0f;  ///< g in (0, 1]
     float run = 0.4f;           ///< half * resolution (m): the one-sided differences' run
@@ -41,13 +42,18 @@ struct DefinitionLimits {
 /// the definition falls back on the filter's P_lethal, and is evaluated there.
 inline constexpr float kDecidingZ = 1e-6f;
 
+/// The filter's slope exceedance is left unevaluated (kNeedsTan) where the slope is more than this
+/// (rad) below its limit: tan(s) < tan(s_crit) by far more than float's rounding, so P < 0.5.
+inline constexpr float kDeferredSlopeMargin = 1e-4f;
+
 /// One map row of compute_geometric_uncertainty (pointers at that row).
 struct DefinitionRow {
     int row = 0;
     const UncertaintyWindowRow* windows = nullptr;
+    const float* filter_slope = nullptr;   ///< the plane fit's slope (rad), for a deferred p_slope
     const float* p_rough = nullptr;        ///< the filter's roughness exceedance
     const float* z_filter_step = nullptr;  ///< the filter step's z where its p_step is kNeedsTail
-    float* p_slope = nullptr;              ///< in: the filter's; out: the definition's
+    float* p_slope = nullptr;              ///< in: the filter's (maybe deferred); out: the definition's
     float* p_step = nullptr;               ///< in: the filter's (maybe deferred); out: the definition's
     float* p_lethal = nullptr;             ///< in: the filter's (known cells); out: the definition's
 };
