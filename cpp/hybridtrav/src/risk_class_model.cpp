@@ -21,7 +21,7 @@ float float_edge(double edge) {
 
 std::vector<float> to_float(const std::vector<double>& values) { return {values.begin(), values.end()}; }
 
-constexpr std::size_t kProperties = 8;  // of mapped_properties_: 5 used, padded for the vector unit
+constexpr std::size_t kProperties = kMappedProperties;
 
 }  // namespace
 
@@ -108,6 +108,10 @@ ClassMoments RiskClassModel::confused_moments(const float* counts, float total, 
         const float* row = mapped_properties_.data() + j * kProperties;
         for (std::size_t i = 0; i < kProperties; ++i) sums[i] += c * row[i];
     }
+    return confused_moments_from_sums(sums, total, index);
+}
+
+ClassMoments RiskClassModel::confused_moments_from_sums(const float* sums, float total, std::size_t index) const {
     const float s0 = prior_strength_;
     const float norm = 1.0f / (total + s0);
     const ClassMoments& prior = prior_moments_[index];  // its own moments, as sum pi = 1

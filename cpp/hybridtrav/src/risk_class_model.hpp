@@ -24,6 +24,9 @@ struct ClassMoments {
     SafeSums safe;
 };
 
+/// Floats per said class in RiskClassModel::mapped_properties (5 used, padded for the vector unit).
+inline constexpr std::size_t kMappedProperties = 8;
+
 class RiskClassModel {
 public:
     /// From a validated config.
@@ -57,6 +60,13 @@ public:
     /// properties (K numbers a class, not K x K a cell); the CVaR, which visits a few classes,
     /// takes their probabilities from `confused_probability`.
     ClassMoments confused_moments(const float* counts, float total, std::size_t index) const;
+    /// confused_moments from the sums it forms first, sum_j c_j (M property)_j over the said classes
+    /// j (kMappedProperties floats, of which the first 5 are read): for cells whose sums were formed
+    /// in a batch (risk_seen_cells.hpp).
+    ClassMoments confused_moments_from_sums(const float* sums, float total, std::size_t index) const;
+    /// Row j of those properties (kMappedProperties floats): sum_k M[j][k] times lethal_k, t_k,
+    /// t_k^2, safe_k, safe_k t_k, then zeros.
+    const float* mapped_properties(std::size_t j) const { return mapped_properties_.data() + j * kMappedProperties; }
     /// p_k of a seen cell with confusion (as confused_moments).
     float confused_probability(std::size_t k, const float* counts, float total, std::size_t index) const;
 

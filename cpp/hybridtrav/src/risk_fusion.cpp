@@ -11,6 +11,7 @@
 #include "hybridtrav/class_counts.hpp"
 #include "risk_class_model.hpp"
 #include "risk_prior_cells.hpp"
+#include "risk_seen_cells.hpp"
 
 namespace hybridtrav {
 namespace {
@@ -84,16 +85,9 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
     const std::vector<float>& cost = classes.cost();
     std::vector<float> p(k_count);
 
-    // Cell (map storage i, evidence storage j).
-    const auto cell = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
-        float total = 0.0f;
-        if (seen_total == nullptr || seen_total[j] > 0.0f) {
-            for (std::size_t k = 0; k < k_count; ++k) {
-                const float v = counts[k] ? counts[k][j] : 0.0f;
-                p[k] = v == v ? v : 0.0f;
-                total += p[k];
-            }
-        }
+    // Cell i (map storage) whose counts are p (unknown read as 0; all 0 if never seen) summing to
+    // total; `confusion_sums`: its confusion sums if formed already (risk_seen_cells.hpp), else nullptr.
+    const auto price = [&](std::ptrdiff_t i, float* p, float total, const float* confusion_sums) {
         float pg = p_geo[i], gsafe = safe[i];
         const bool seen = total > 0.0f;
         const bool geo_known = std::isfinite(pg) && (pg == 1.0f || std::isfinite(gsafe));
@@ -106,10 +100,11 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         const float* q = classes.prior(prior_index).data();
         const bool confused = seen && classes.has_confusion();  // p then stays the raw counts
         if (confused) {
-            moments = classes.confused_moments(p.data(), total, prior_index);
+            moments = confusion_sums ? classes.confused_moments_from_sums(confusion_sums, total, prior_index)
+                           : classes.confused_moments(p, total, prior_index);
         } else if (seen) {
-            moments = classes.posterior(p.data(), total, prior_index);
-            q = p.data();
+            moments = classes.posterior(p, total, prior_index);
+            q = p;
         }
         const float lethal_mass = moments.lethal_mass;
         const detail::SafeSums sums = moments.safe;
@@ -131,7 +126,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         mean_cost += safe_scale * (wa * sums.cost_sum + wb * gsafe * sums.mass);
         for (std::size_t k : classes.safe_order()) {  // the tail: most expensive safe atoms first
             if (taken >= tail) break;
-            const float qk = confused ? classes.confused_probability(k, p.data(), total, prior_index) : q[k];
+            const float qk = confused ? classes.confused_probability(k, p, total, prior_index) : q[k];
             const float t = std::min(safe_scale * qk, tail - taken);
             tail_cost += t * (wa * cost[k] + wb * gsafe);
             taken += t;
@@ -139,6 +134,18 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         traversable[i] = 1.0f - lethal_total;
         expected[i] = std::min(mean_cost, 1.0f);
         risk[i] = std::min(tail_cost / std::max(taken, 1e-12f), 1.0f);
+    };
+    // Cell (map storage i, evidence storage j), its counts read here.
+    const auto cell = [&](std::ptrdiff_t i, std::ptrdiff_t j) {
+        float total = 0.0f;
+        if (seen_total == nullptr || seen_total[j] > 0.0f) {
+            for (std::size_t k = 0; k < k_count; ++k) {
+                const float v = counts[k] ? counts[k][j] : 0.0f;
+                p[k] = v == v ? v : 0.0f;
+                total += p[k];
+            }
+        }
+        price(i, p.data(), total, nullptr);
     };
     if (same_storage_order(map, evidence)) {  // the usual case: linear passes over the storage
         const auto cells = static_cast<std::ptrdiff_t>(g.rows) * g.cols;
@@ -151,8 +158,24 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         for (std::size_t b = 0; b < classes.priors(); ++b) models.push_back(detail::prior_cell_model(classes, b, a, tail));
         detail::prior_cells_risk(classes, models, cells,
                                  {elevation, p_geo, safe, slope, traversable, expected, risk, sem_mean, sem_std});
-        for (std::ptrdiff_t i = 0; i < cells; ++i) {
-            if (seen_total[i] > 0.0f) cell(i, i);
+        // The seen cells in batches of consecutive ones, their counts read class by class.
+        const bool confused = classes.has_confusion();
+        detail::SeenCellBatch batch(k_count);
+        float sums[detail::kMappedProperties] = {};
+        for (std::ptrdiff_t i = 0; i < cells;) {
+            if (!(seen_total[i] > 0.0f)) {
+                ++i;
+                continue;
+            }
+            std::ptrdiff_t end = i + 1;
+            while (end < cells && end - i < detail::kSeenBatch && seen_total[end] > 0.0f) ++end;
+            detail::load_seen_cells(classes, counts, i, end - i, confused, batch);
+            for (std::ptrdiff_t c = 0; c < end - i; ++c) {
+                for (std::size_t k = 0; k < k_count; ++k) p[k] = batch.counts[k * detail::kSeenBatch + static_cast<std::size_t>(c)];
+                for (std::size_t m = 0; m < 5; ++m) sums[m] = batch.sums[m][c];
+                price(i + c, p.data(), batch.total[c], confused ? sums : nullptr);
+            }
+            i = end;
         }
         return;
     }
