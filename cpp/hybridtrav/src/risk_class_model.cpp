@@ -132,8 +132,7 @@ float RiskClassModel::confused_probability(std::size_t k, const float* counts, f
     const float* column = confusion_t_.data() + k * k_count;
     float mapped = 0.0f;
     for (std::size_t j = 0; j < k_count; ++j) mapped += counts[j] * column[j];
-    const float s0 = prior_strength_;
-    return (mapped + s0 * priors_[index][k]) * (1.0f / (total + s0));
+    return confused_probability_of(k, mapped, total, index);
 }
 
 }  // namespace hybridtrav::detail

@@ -69,6 +69,13 @@ public:
     const float* mapped_properties(std::size_t j) const { return mapped_properties_.data() + j * kMappedProperties; }
     /// p_k of a seen cell with confusion (as confused_moments).
     float confused_probability(std::size_t k, const float* counts, float total, std::size_t index) const;
+    /// Column k of M (P(true k | said j) over the said classes j): sum_j counts_j column_j, summed in
+    /// j order, is the `mapped` count of confused_probability_of.
+    const float* confusion_column(std::size_t k) const { return confusion_t_.data() + k * cost_.size(); }
+    /// confused_probability from the cell's mapped count of class k.
+    float confused_probability_of(std::size_t k, float mapped, float total, std::size_t index) const {
+        return (mapped + prior_strength_ * priors_[index][k]) * (1.0f / (total + prior_strength_));
+    }
 
 private:
     ClassMoments moments(const float* q) const;

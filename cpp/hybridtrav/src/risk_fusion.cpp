@@ -86,8 +86,9 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
     std::vector<float> p(k_count);
 
     // Cell i (map storage) whose counts are p (unknown read as 0; all 0 if never seen) summing to
-    // total; `confusion_sums`: its confusion sums if formed already (risk_seen_cells.hpp), else nullptr.
-    const auto price = [&](std::ptrdiff_t i, float* p, float total, const float* confusion_sums) {
+    // total; `confusion_sums` and `mapped`: its confusion sums and mapped counts (stride kSeenBatch)
+    // if formed in a batch (risk_seen_cells.hpp), else nullptr.
+    const auto price = [&](std::ptrdiff_t i, float* p, float total, const float* confusion_sums, const float* mapped) {
         float pg = p_geo[i], gsafe = safe[i];
         const bool seen = total > 0.0f;
         const bool geo_known = std::isfinite(pg) && (pg == 1.0f || std::isfinite(gsafe));
@@ -124,9 +125,13 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         float tail_cost = taken;
         // mean of the safe atoms: a * sum q_k t_k + b * g * sum q_k over the non-lethal classes
         mean_cost += safe_scale * (wa * sums.cost_sum + wb * gsafe * sums.mass);
-        for (std::size_t k : classes.safe_order()) {  // the tail: most expensive safe atoms first
+        const std::vector<std::size_t>& safe_order = classes.safe_order();
+        for (std::size_t s = 0; s < safe_order.size(); ++s) {  // the tail: most expensive safe atoms first
             if (taken >= tail) break;
-            const float qk = confused ? classes.confused_probability(k, p, total, prior_index) : q[k];
+            const std::size_t k = safe_order[s];
+            const float qk = !confused ? q[k]
+                             : mapped ? classes.confused_probability_of(k, mapped[s * detail::kSeenBatch], total, prior_index)
+                                      : classes.confused_probability(k, p, total, prior_index);
             const float t = std::min(safe_scale * qk, tail - taken);
             tail_cost += t * (wa * cost[k] + wb * gsafe);
             taken += t;
@@ -145,7 +150,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
                 total += p[k];
             }
         }
-        price(i, p.data(), total, nullptr);
+        price(i, p.data(), total, nullptr, nullptr);
     };
     if (same_storage_order(map, evidence)) {  // the usual case: linear passes over the storage
         const auto cells = static_cast<std::ptrdiff_t>(g.rows) * g.cols;
@@ -160,7 +165,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
                                  {elevation, p_geo, safe, slope, traversable, expected, risk, sem_mean, sem_std});
         // The seen cells in batches of consecutive ones, their counts read class by class.
         const bool confused = classes.has_confusion();
-        detail::SeenCellBatch batch(k_count);
+        detail::SeenCellBatch batch(k_count, confused ? classes.safe_order().size() : 0);
         float sums[detail::kMappedProperties] = {};
         for (std::ptrdiff_t i = 0; i < cells;) {
             if (!(seen_total[i] > 0.0f)) {
@@ -173,7 +178,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             for (std::ptrdiff_t c = 0; c < end - i; ++c) {
                 for (std::size_t k = 0; k < k_count; ++k) p[k] = batch.counts[k * detail::kSeenBatch + static_cast<std::size_t>(c)];
                 for (std::size_t m = 0; m < 5; ++m) sums[m] = batch.sums[m][c];
-                price(i + c, p.data(), batch.total[c], confused ? sums : nullptr);
+                price(i + c, p.data(), batch.total[c], confused ? sums : nullptr, confused ? batch.mapped.data() + c : nullptr);
             }
             i = end;
         }

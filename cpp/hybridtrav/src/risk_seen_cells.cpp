@@ -31,6 +31,17 @@ HYBRIDTRAV_VECTOR_CLONES void load_seen_cells(const RiskClassModel& classes, con
             for (std::ptrdiff_t c = 0; c < n; ++c) sums[c] += p[c] * property;
         }
     }
+    const std::vector<std::size_t>& safe = classes.safe_order();
+    for (std::size_t s = 0; s < safe.size(); ++s) {
+        const float* column = classes.confusion_column(safe[s]);
+        float* __restrict mapped = batch.mapped.data() + s * kSeenBatch;
+        std::fill(mapped, mapped + n, 0.0f);
+        for (std::size_t j = 0; j < counts.size(); ++j) {
+            const float m = column[j];
+            const float* __restrict p = batch.counts.data() + j * kSeenBatch;
+            for (std::ptrdiff_t c = 0; c < n; ++c) mapped[c] += p[c] * m;
+        }
+    }
 }
 
 }  // namespace hybridtrav::detail

@@ -20,14 +20,18 @@ namespace hybridtrav::detail {
 inline constexpr std::ptrdiff_t kSeenBatch = 64;
 
 struct SeenCellBatch {
-    explicit SeenCellBatch(std::size_t classes) : counts(classes * kSeenBatch) {}
+    SeenCellBatch(std::size_t classes, std::size_t safe_classes)
+        : counts(classes * kSeenBatch), mapped(safe_classes * kSeenBatch) {}
     std::vector<float> counts;  ///< class k of cell c at k * kSeenBatch + c (unknown read as 0)
+    /// with confusion: sum_j counts_j M[j][k] of the s-th class of safe_order() at s * kSeenBatch + c
+    /// (the CVaR's tail reads them through confused_probability_of)
+    std::vector<float> mapped;
     float total[kSeenBatch];    ///< sum of the cell's counts, in class order
     float sums[5][kSeenBatch];  ///< with confusion: the sums confused_moments_from_sums reads
 };
 
 /// Reads cells [start, start + n) (n <= kSeenBatch) of the count layers `counts` (nullptr: the
-/// class has no layer, count 0); with `confused`, the confusion sums too.
+/// class has no layer, count 0); with `confused`, the confusion sums and mapped counts too.
 void load_seen_cells(const RiskClassModel& classes, const std::vector<const float*>& counts, std::ptrdiff_t start,
                      std::ptrdiff_t n, bool confused, SeenCellBatch& batch);
 
