@@ -89,6 +89,43 @@ TEST(RiskSlopePrior, BatchedUnseenCellsEqualTheCellByCellPathBitForBit) {
     expect_batched_equals_cell_by_cell(smooth, 6);
 }
 
+TEST(RiskConfusion, BatchedSeenCellsEqualTheCellByCellPathBitForBit) {
+    // Counts on runs of cells (some zero, some unknown), a confusion matrix: the seen cells read in
+    // batches (with the projector's total) against each cell reading its own (without it).
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    std::vector<float> slopes(300);
+    for (float& s : slopes) s = static_cast<float>(unit(rng) * 4.0 * kDeg);
+    GridMap batched = flat_cells(slopes);
+    batched.add_layer(class_count_layer(3), NAN);
+    batched.add_layer(class_count_layer(6), NAN);
+    batched.add_layer("semantic_evidence_total", 0.0f);
+    for (int c = 0; c < batched.cols(); ++c) {
+        batched.set(kGeometricLethalProbability, {0, c}, 0.3f * unit(rng));
+        if ((c / 50) % 2 == 1) continue;  // runs of seen and unseen cells
+        const float grass = unit(rng) < 0.2f ? 0.0f : 3.0f * unit(rng), water = unit(rng) < 0.1f ? NAN : unit(rng);
+        batched.set(class_count_layer(3), {0, c}, grass);
+        batched.set(class_count_layer(6), {0, c}, water);
+        batched.set("semantic_evidence_total", {0, c}, grass + (water == water ? water : 0.0f));
+    }
+    GridMap cell_by_cell = batched;
+    cell_by_cell.remove_layer("semantic_evidence_total");
+    RiskFusionConfig config = grass_water_by_slope();
+    config.confusion = {{0.7, 0.3}, {0.2, 0.8}};
+    config.cvar_alpha = 0.5;  // a tail of 0.5, past the water mass: the CVaR reads the grass atom
+    compute_risk(batched, batched, config);
+    compute_risk(cell_by_cell, cell_by_cell, config);
+    int seen = 0;
+    for (const char* name : {kTraversableProbability, kExpectedCost, kRiskCost, kSemanticExpectedCost, kSemanticCostStd}) {
+        for (int c = 0; c < batched.cols(); ++c) {
+            const float a = batched.at(name, {0, c}), b = cell_by_cell.at(name, {0, c});
+            EXPECT_EQ(std::memcmp(&a, &b, sizeof a), 0) << name << " " << c << ": " << a << " vs " << b;
+            seen += std::string(name) == kTraversableProbability && (c / 50) % 2 == 0 && a > 0.0f ? 1 : 0;
+        }
+    }
+    EXPECT_GT(seen, 100);  // the seen cells were priced (not all unknown)
+}
+
 TEST(RiskConfusion, CountsAreReadAsTheTrueClasses) {
     // The network's "grass" is water half of the time: a cell seen once as grass, prior all grass,
     // p(water) = (0.5 + 0) / (1 + 1) = 0.25; expected cost 0.25 + 0.75 * a * 0.1 = 0.2875.
