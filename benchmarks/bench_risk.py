@@ -112,6 +112,16 @@ def _without_calibration_model(fusion):
     return plain.compute
 
 
+def _vector_path() -> str:
+    """Which clone of the core's row loops this CPU runs (GCC target_clones, chosen at load time by the
+    CPU: AVX2 where it has it, else the baseline x86-64 SSE2; cpp/hybridtrav/src/vector_clones.hpp)."""
+    try:
+        flags = next((line.split(":", 1)[1].split() for line in open("/proc/cpuinfo") if line.startswith("flags")), [])
+    except OSError:
+        flags = []
+    return "AVX2 clones of the row loops (run-time choice)" if "avx2" in flags else "baseline SSE2 row loops (no AVX2)"
+
+
 def run(ctx) -> list[dict]:
     repeats = 5 if ctx.quick else 30
     grid, geometry, _, wedge = _risk_map()
@@ -133,7 +143,8 @@ def run(ctx) -> list[dict]:
         {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion as the pipeline runs them",
          "value": fresh[0], "unit": "ms", "target": "<= 5 ms",
          "note": f"median {fresh[1]:.2f} ms, single thread, shipped settings (RiskFusion.compute: the lethal "
-                 f"definition's uncertainty, the slope prior, the demo model's confusion, all in the C++ core), on a "
+                 f"definition's uncertainty, the slope prior, the demo model's confusion, all in the C++ core; "
+                 f"{_vector_path()}), on a "
                  f"map without the risk layers (as every frame's snapshot); {wedge} cells with counts; wall clock min "
                  f"{fresh_wall:.2f} ms; into existing layers, alternating with it, {both[0]:.2f} ms (median {both[1]:.2f})"},
         {"figure": "  of which geometric uncertainty (C++, LethalEvent.definition: wheel-window step, gentler slope)",
