@@ -11,7 +11,10 @@ namespace hybridtrav::detail {
 #if defined(HYBRIDTRAV_PERMUTE_LOOKUP)
 
 bool small_table_lookup_available() {
-    static const bool available = __builtin_cpu_supports("avx2");
+    static const bool available = [] {
+        __builtin_cpu_init();  // (idempotent; needed if this ran before libgcc's own initialiser)
+        return __builtin_cpu_supports("avx2") != 0;
+    }();
     return available;
 }
 
