@@ -13,6 +13,7 @@
 #include "exceedance_screen.hpp"
 #include "hybridtrav/gaussian_tail.hpp"
 #include "hybridtrav/gaussian_tail_rows.hpp"
+#include "vector_clones.hpp"
 
 namespace hybridtrav::detail {
 namespace {
@@ -28,7 +29,7 @@ inline float clean_variance(float v) { return v > 0.0f ? std::min(v, kFloatMax) 
 // the chosen one, per cell: where they agree in sign the smaller in size (the backward one on a tie),
 // 0 where they disagree (a ridge or a trough: the ground under the cell is level), the known one
 // where only one is (NaN where neither). At most two selects per loop, so that GCC vectorises them.
-void gentler(int cols, const float* __restrict f, const float* __restrict b, const float* __restrict vf,
+HYBRIDTRAV_VECTOR_CLONES void gentler(int cols, const float* __restrict f, const float* __restrict b, const float* __restrict vf,
              const float* __restrict vb, float* __restrict g, float* __restrict v) {
     // (one store per loop, each value loaded into a local first: GCC if-converts a chain of selects
     // feeding one store, not selects feeding two, nor a select between two array elements)
@@ -47,6 +48,13 @@ void gentler(int cols, const float* __restrict f, const float* __restrict b, con
     }
 }
 
+// The filter's slope exceedance of cell c, evaluated if it was deferred (as exceedance_row would).
+float filter_slope(const DefinitionLimits& l, const DefinitionRow& io, const float* old_slope, int c) {
+    if (old_slope[c] != kNeedsTan) return old_slope[c];
+    const float var_g = std::max(io.windows->var_max[c], 0.0f) * l.inv_sxx;
+    return exceed_from_variance(std::tan(io.filter_slope[c]), var_g, l.tan_crit);
+}
+
 // The filter's P_lethal of one cell, as combine_row (geometric_uncertainty.cpp) forms it, with its
 // step tail evaluated if it was deferred.
 float filter_lethal(float p_slope, float p_rough, float p_step, float z_step) {
@@ -60,7 +68,7 @@ float filter_lethal(float p_slope, float p_rough, float p_step, float z_step) {
 
 // (the limits by value: through a reference every store in the row loops could alias them, and GCC
 // would reload them instead of vectorising)
-void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, const LayerMatrix& variance,
+HYBRIDTRAV_VECTOR_CLONES void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, const LayerMatrix& variance,
                     const DefinitionRow& io, float* scratch) {
     const int rows = static_cast<int>(elevation.rows()), cols = static_cast<int>(elevation.cols());
     const int h = l.half, row = io.row;
@@ -134,6 +142,9 @@ void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, cons
         const float filter = zc - zc == 0.0f ? old : kNaN;
         p_slope[c] = p == p ? p : filter;
     }
+    for (int c = 0; c < cols; ++c) {  // (the filter's deferred value where it stays: a few edge cells)
+        if (p_slope[c] == kNeedsTan) p_slope[c] = filter_slope(l, io, old_slope, c);
+    }
     // The wheel window's step (NaN where the cell's own elevation is unknown).
     float* __restrict range = f;
     float* __restrict var = b;
@@ -190,7 +201,7 @@ void definition_row(const DefinitionLimits l, const LayerMatrix& elevation, cons
     for (int c = 0; c < cols; ++c) fall_back += (known[c] == 0.0f) & (p_lethal[c] == p_lethal[c]) ? 1 : 0;
     for (int c = 0; fall_back > 0 && c < cols; ++c) {
         if (known[c] == 0.0f && p_lethal[c] == p_lethal[c]) {
-            p_lethal[c] = filter_lethal(old_slope[c], io.p_rough[c], old_step[c], io.z_filter_step[c]);
+            p_lethal[c] = filter_lethal(filter_slope(l, io, old_slope, c), io.p_rough[c], old_step[c], io.z_filter_step[c]);
         }
     }
 }

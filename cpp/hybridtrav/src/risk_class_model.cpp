@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "vector_clones.hpp"
+
 namespace hybridtrav::detail {
 namespace {
 
@@ -19,7 +21,7 @@ float float_edge(double edge) {
 
 std::vector<float> to_float(const std::vector<double>& values) { return {values.begin(), values.end()}; }
 
-constexpr std::size_t kProperties = 8;  // of mapped_properties_: 5 used, padded for the vector unit
+constexpr std::size_t kProperties = kMappedProperties;
 
 }  // namespace
 
@@ -76,7 +78,7 @@ ClassMoments RiskClassModel::moments(const float* q) const {
     return m;
 }
 
-void RiskClassModel::priors_of_slopes(const float* slope, std::ptrdiff_t n, unsigned char* out) const {
+HYBRIDTRAV_VECTOR_CLONES void RiskClassModel::priors_of_slopes(const float* slope, std::ptrdiff_t n, unsigned char* out) const {
     const auto pooled = static_cast<unsigned char>(priors_.size() - 1);
     if (!by_slope()) {
         std::fill(out, out + n, pooled);
@@ -106,6 +108,10 @@ ClassMoments RiskClassModel::confused_moments(const float* counts, float total, 
         const float* row = mapped_properties_.data() + j * kProperties;
         for (std::size_t i = 0; i < kProperties; ++i) sums[i] += c * row[i];
     }
+    return confused_moments_from_sums(sums, total, index);
+}
+
+ClassMoments RiskClassModel::confused_moments_from_sums(const float* sums, float total, std::size_t index) const {
     const float s0 = prior_strength_;
     const float norm = 1.0f / (total + s0);
     const ClassMoments& prior = prior_moments_[index];  // its own moments, as sum pi = 1
@@ -126,8 +132,7 @@ float RiskClassModel::confused_probability(std::size_t k, const float* counts, f
     const float* column = confusion_t_.data() + k * k_count;
     float mapped = 0.0f;
     for (std::size_t j = 0; j < k_count; ++j) mapped += counts[j] * column[j];
-    const float s0 = prior_strength_;
-    return (mapped + s0 * priors_[index][k]) * (1.0f / (total + s0));
+    return confused_probability_of(k, mapped, total, index);
 }
 
 }  // namespace hybridtrav::detail
