@@ -130,13 +130,14 @@ def test_probability_path_refusals():
 # sha256 of the float32 layers after two oracle frames of the real RELLIS-3D sample, computed with
 # main's code at 635dd94 (before issue 15): eq. 5 and the one-hot path must stay bit for bit. The
 # geometric and fused costs were recomputed once, at e212ef3 (the step filter follows docs/lethal.md
-# rules 2 and 3: the map's step band was wrong); the semantic layers are 635dd94's.
+# rules 2 and 3: the map's step band was wrong) and again at 3ec2bf2 (the step reads the height
+# nearest each cell centre beside the cell mean: docs/lethal.md fix 6); the semantic layers are 635dd94's.
 MAIN_635DD94 = {
-    "geometric_cost": "6c5224483e54559629327fc6c29f0adb938ca467e885c2263eda7c849470d3e4",
+    "geometric_cost": "7cd4c1e8713300e918a4d57e61c092a0697da86c76dddc2cf68ff26559fbc6c9",
     "semantic_class": "e1923b45207e1d386080beabd08a859b9394238b82e8aa0fdf682bf96125ed04",
     "semantic_confidence": "8fe4e3ad852f7969a01d2d94264d408a950d9da83a315f58dfa883250b7fae10",
     "semantic_cost": "c06fd95ae58e30c64ab1bf9dfb9231d2bacf0aa65b3f30ea4a92a9209ae56957",
-    "fused_cost": "9ea8f78d5daad219eb300013946292e9ed935dca615f85b84d7f8d88a0c45ed5",
+    "fused_cost": "eb5d462847e12d8279c85df85e740f98252bcd4118ec2654332acc77749fe414",
 }
 
 
