@@ -17,6 +17,7 @@ import pytest
 from hybridtrav.config.loading import shipped_config
 from hybridtrav.semantics.risk import RiskFusion
 from risk_reference import reference_pipeline_risk
+from small_risk_drive import small_risk_drive
 
 TOLERANCE = 2e-6
 RISK_LAYERS = ("step_exceed_probability", "slope_exceed_probability", "roughness_exceed_probability",
@@ -26,19 +27,7 @@ RISK_LAYERS = ("step_exceed_probability", "slope_exceed_probability", "roughness
 
 @pytest.fixture(scope="module")
 def drive(tmp_path_factory):
-    from hybridtrav.config.settings import load_pipeline_config
-    from hybridtrav.datasets.sources import open_source
-    from hybridtrav.pipeline.pipeline import Pipeline
-    from hybridtrav.pipeline.runner import run_frames
-    from hybridtrav.sim import SimConfig, simulate_sequence
-
-    folder = tmp_path_factory.mktemp("core_reference") / "seq"
-    simulate_sequence(folder, SimConfig(seed=13, size=60, frames=3, width=160, height=100, workers=1))
-    config = load_pipeline_config(None, {"segmentation": {"kind": "oracle"}, "fusion": {"mode": "risk"}},
-                                  use_environment=False)
-    pipeline = Pipeline(config)
-    grid = run_frames(open_source(folder), pipeline, None, None).last.grid
-    return grid, pipeline._projector.evidence, pipeline._risk
+    return small_risk_drive(tmp_path_factory.mktemp("core_reference") / "seq", seed=13)
 
 
 def layers(grid) -> dict[str, np.ndarray]:

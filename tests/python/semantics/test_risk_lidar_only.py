@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from hybridtrav.semantics.risk import RiskFusion
+from small_risk_drive import small_risk_drive
 
 
 def cvar(masses: list[tuple[float, float]], tail: float) -> float:
@@ -22,19 +23,7 @@ def cvar(masses: list[tuple[float, float]], tail: float) -> float:
 
 @pytest.fixture(scope="module")
 def drive(tmp_path_factory):
-    from hybridtrav.config.settings import load_pipeline_config
-    from hybridtrav.datasets.sources import open_source
-    from hybridtrav.pipeline.pipeline import Pipeline
-    from hybridtrav.pipeline.runner import run_frames
-    from hybridtrav.sim import SimConfig, simulate_sequence
-
-    folder = tmp_path_factory.mktemp("lidar_only") / "seq"
-    simulate_sequence(folder, SimConfig(seed=7, size=60, frames=3, width=160, height=100, workers=1))
-    config = load_pipeline_config(None, {"segmentation": {"kind": "oracle"}, "fusion": {"mode": "risk"}},
-                                  use_environment=False)
-    pipeline = Pipeline(config)
-    grid = run_frames(open_source(folder), pipeline, None, None).last.grid
-    return grid, pipeline._projector.evidence, pipeline._risk
+    return small_risk_drive(tmp_path_factory.mktemp("lidar_only") / "seq", seed=7)
 
 
 def lidar_only(grid, evidence) -> np.ndarray:
