@@ -17,6 +17,14 @@ def sim_command(
     ] = 640,
     height: Annotated[int, typer.Option("--height", min=8, help="Image height.")] = 400,
     size: Annotated[float, typer.Option("--size", min=20.0, help="World side length (m).")] = 200.0,
+    speed: Annotated[
+        float,
+        typer.Option(
+            "--speed",
+            min=0.1,
+            help="Drive speed (m/s); faster spreads the frames over more ground (training data).",
+        ),
+    ] = 2.0,
     range_noise: Annotated[
         float, typer.Option("--range-noise", min=0.0, help="LIDAR range noise sigma (m).")
     ] = 0.02,
@@ -55,6 +63,7 @@ def sim_command(
         width=width,
         height=height,
         size=size,
+        speed=speed,
         range_noise=range_noise,
         dropout=dropout,
         velodyne=velodyne,

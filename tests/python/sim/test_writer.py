@@ -174,3 +174,21 @@ def test_cli_writes_a_sequence_and_refuses_bad_input(tmp_path):
         app, ["sim", "--out", str(tmp_path / "x"), "--frames", "5000", "--size", "40"]
     )
     assert too_long.exit_code == 2 and "path" in too_long.output
+
+
+def test_cli_speed_spreads_the_frames(tmp_path):
+    """--speed 8 at 10 Hz puts consecutive body poses 0.8 m apart along the path (2 m/s: 0.2 m)."""
+    runner = CliRunner()
+    base = ["sim", "--seed", "2", "--frames", "3", "--size", "60", "--width", "32", "--height", "20"]
+    gaps = {}
+    for speed in ("2", "8"):
+        out = tmp_path / f"s{speed}"
+        result = runner.invoke(app, [*base, "--out", str(out), "--speed", speed])
+        assert result.exit_code == 0, result.output
+        poses = np.loadtxt(out / "poses_body.txt").reshape(-1, 3, 4)[:, :2, 3]
+        gaps[speed] = np.linalg.norm(np.diff(poses, axis=0), axis=1)
+    # the drive weaves +-0.4 m around the path, so the chord is a little longer than s
+    assert np.all((gaps["2"] > 0.2) & (gaps["2"] < 0.22))
+    assert np.all((gaps["8"] > 0.8) & (gaps["8"] < 0.86))
+    bad = runner.invoke(app, [*base, "--out", str(tmp_path / "z"), "--speed", "0"])
+    assert bad.exit_code != 0
