@@ -22,7 +22,7 @@ SIM_MARKER = "sim_meta.yaml"  # written by sim/writer.py write_static into every
 
 _MESSAGE = (
     "the shipped segmentation model (%s) was trained on synthetic worlds only; on real data "
-    "(here %s) its masks are unreliable (55.7 %% of the labelled pixels right on the real "
+    "(here %s) its masks are unreliable (47 %% of the labelled pixels right on the real "
     "RELLIS-3D sample frame). Train ERFNet on real data and pass it with --model: see README "
     "'Training ERFNet on RELLIS-3D' (hybridtrav train /data/Rellis-3D --out runs/erfnet_rellis; "
     "hybridtrav export-model runs/erfnet_rellis/decoder/best.pt models/erfnet_rellis.pt)"
