@@ -39,7 +39,10 @@ HYBRIDTRAV_VECTOR_CLONES void gaussian_upper_tail_row(const float* z, float* out
     constexpr float kInvSqrt2 = 0.707106781f;
     for (int i = 0; i < n; ++i) {
         const float value = z[i];
-        const float a = std::min(std::fabs(value), 8.0f);  // Q(8) = 6e-16 (min: fmin does not vectorise)
+        // NaN in, NaN out (below); a NaN must not reach exp_negative, whose float-to-int conversion
+        // and exponent shift are undefined for it, so it is computed on 0 (a select: vectorises).
+        const float finite = value == value ? value : 0.0f;
+        const float a = std::min(std::fabs(finite), 8.0f);  // Q(8) = 6e-16 (min: fmin does not vectorise)
         const float x = a * kInvSqrt2;
         const float t = 1.0f / (1.0f + 0.3275911f * x);
         float poly = 1.061405429f;
