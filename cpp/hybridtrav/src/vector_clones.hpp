@@ -11,11 +11,13 @@
 // sums without -ffast-math, so both clones give the same bits.
 //
 // Elsewhere (other compilers, other targets, no ifunc) the macro is empty: one baseline function.
+// Also under ThreadSanitizer: the dynamic loader runs ifunc resolvers before the TSan runtime is
+// initialised, and every test binary then crashed at start (make test-sanitizers).
 
 #include <cstddef>  // (defines __GLIBC__ where the C library is glibc)
 
 #if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__) && defined(__GLIBC__) && \
-    !defined(HYBRIDTRAV_NO_VECTOR_CLONES)
+    !defined(HYBRIDTRAV_NO_VECTOR_CLONES) && !defined(__SANITIZE_THREAD__)
 #define HYBRIDTRAV_VECTOR_CLONES __attribute__((target_clones("avx2", "default")))
 #else
 #define HYBRIDTRAV_VECTOR_CLONES
