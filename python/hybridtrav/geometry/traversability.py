@@ -60,6 +60,13 @@ class GeometricTraversabilityConfig(_Strict):
         return core
 
 
+def check_step_ground_share(share: Any) -> float:
+    """The step's ground share g in (0, 1] as a float (ValueError naming the value otherwise)."""
+    if isinstance(share, bool) or not (0.0 < float(share) <= 1.0):
+        raise ValueError(f"step_ground_share must lie in (0, 1], got {share}")
+    return float(share)
+
+
 def _geometric_config(config: Any) -> GeometricTraversabilityConfig:
     from hybridtrav.geometry.robots import RobotPreset, load_robot_preset
 
@@ -130,9 +137,7 @@ class GeometricTraversability:
         events = {"filter_windows": _core.LethalEvent.filter_windows, "definition": _core.LethalEvent.definition}
         if lethal_event not in events:
             raise ValueError(f"lethal_event must be one of {sorted(events)}, got {lethal_event!r}")
-        if isinstance(step_ground_share, bool) or not (0.0 < float(step_ground_share) <= 1.0):
-            raise ValueError(f"step_ground_share must lie in (0, 1], got {step_ground_share}")
         _core.compute_geometric_uncertainty(grid_map, self._core_config, float(bounds_sigma_factor),
                                             lethal_event=events[lethal_event],
-                                            step_ground_share=float(step_ground_share))
+                                            step_ground_share=check_step_ground_share(step_ground_share))
         return grid_map

@@ -183,14 +183,12 @@ class RiskFusion:
         self.lethal = float(lethal)
         if not (math.isfinite(sigma_factor) and sigma_factor > 0):
             raise ValueError(f"sigma_factor must be > 0, got {sigma_factor}")
-        if isinstance(step_ground_share, bool) or not (0.0 < float(step_ground_share) <= 1.0):
-            raise ValueError(f"step_ground_share must lie in (0, 1], got {step_ground_share}")
+        from hybridtrav.geometry.traversability import GeometricTraversability, check_step_ground_share
+
+        self.step_ground_share = check_step_ground_share(step_ground_share)
         self.geometry, self.sigma_factor = geometry, float(sigma_factor)
-        self.step_ground_share = float(step_ground_share)
         self._traversability = None
         if geometry is not None:
-            from hybridtrav.geometry.traversability import GeometricTraversability
-
             self._traversability = GeometricTraversability(geometry)  # TypeError for anything but a config
 
     def compute(self, grid_map: Any, evidence: Any = None) -> Any:
