@@ -90,14 +90,9 @@ def rows_of(results, time_note: str = "") -> list[dict]:
 def run(ctx) -> list[dict]:
     results = evaluate(ctx.quick)
     if not ctx.quick:
-        (HERE / "results" / "worlds.md").write_text(tables(results))
+        (HERE / "results" / "worlds.md").write_text(results.report_markdown())
         results.plot(PLOT)
     return rows_of(results)
-
-
-def tables(results) -> str:
-    """benchmarks/results/worlds.md: per-world tables, the cause breakdown and the oracle's miss kinds."""
-    return results.markdown() + "\n" + results.breakdown_markdown() + "\n" + results.miss_kinds_markdown()
 
 
 def record(rows: list[dict]) -> None:
@@ -118,7 +113,7 @@ def record(rows: list[dict]) -> None:
 
 def write_docs(results, time_note: str = "") -> None:
     """benchmarks/results/worlds.md (tables), the plot in docs/images/, worlds.json and RESULTS.md."""
-    (HERE / "results" / "worlds.md").write_text(tables(results))
+    (HERE / "results" / "worlds.md").write_text(results.report_markdown())
     results.plot(PLOT)
     record(rows_of(results, time_note))
 
@@ -160,9 +155,7 @@ def main() -> None:
         results.write(args.merge_into.parent / "merged")
     if args.write_docs:
         write_docs(results, args.time_note)
-    print(results.markdown())
-    print(results.breakdown_markdown())
-    print(results.miss_kinds_markdown())
+    print(results.report_markdown())
     print(f"total {time.perf_counter() - start:.0f} s")
 
 

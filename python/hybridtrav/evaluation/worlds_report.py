@@ -203,6 +203,10 @@ class WorldsResults:
                          + " | ".join(cell(r.miss_kinds[k], k) for k in KINDS) + " |")
         return "\n".join(lines) + "\n"
 
+    def report_markdown(self) -> str:
+        """worlds.md: the per-world tables, the cause breakdown and the oracle's miss kinds."""
+        return self.markdown() + "\n" + self.breakdown_markdown() + "\n" + self.miss_kinds_markdown()
+
     def plot(self, path: Path) -> Path:
         """Recall and false lethal per world and segmenter (both cell sets) as a PNG."""
         import matplotlib
@@ -246,7 +250,6 @@ class WorldsResults:
         out_dir.mkdir(parents=True, exist_ok=True)
         written = {"json": out_dir / "worlds.json", "markdown": out_dir / "worlds.md", "plot": out_dir / "worlds.png"}
         written["json"].write_text(json.dumps(self.to_json(), indent=1, default=float) + "\n")
-        written["markdown"].write_text(self.markdown() + "\n" + self.breakdown_markdown() + "\n" +
-                                       self.miss_kinds_markdown())
+        written["markdown"].write_text(self.report_markdown())
         self.plot(written["plot"])
         return written
