@@ -47,8 +47,8 @@ RiskClassModel::RiskClassModel(const RiskFusionConfig& config)
             for (std::size_t k = 0; k < k_count; ++k) {
                 const double m = config.confusion[j][k], t = config.class_costs[k], safe = lethal_[k] ? 0.0 : 1.0;
                 confusion_t_[k * k_count + j] = static_cast<float>(m);
-                const double properties[5] = {1.0 - safe, t, t * t, safe, safe * t};
-                for (std::size_t i = 0; i < 5; ++i) sums[i] += m * properties[i];
+                const double properties[kConfusionSums] = {1.0 - safe, t, t * t, safe, safe * t};
+                for (std::size_t i = 0; i < kConfusionSums; ++i) sums[i] += m * properties[i];
             }
             for (std::size_t i = 0; i < kProperties; ++i) mapped_properties_[j * kProperties + i] = static_cast<float>(sums[i]);
         }

@@ -24,8 +24,12 @@ struct ClassMoments {
     SafeSums safe;
 };
 
-/// Floats per said class in RiskClassModel::mapped_properties (5 used, padded for the vector unit).
+/// The class properties a confusion is summed over: lethal_k, t_k, t_k^2, safe_k, safe_k t_k.
+inline constexpr std::size_t kConfusionSums = 5;
+/// Floats per said class in RiskClassModel::mapped_properties (kConfusionSums used, padded for the
+/// vector unit).
 inline constexpr std::size_t kMappedProperties = 8;
+static_assert(kConfusionSums <= kMappedProperties);
 
 class RiskClassModel {
 public:
@@ -61,7 +65,7 @@ public:
     /// takes their probabilities from `confused_probability`.
     ClassMoments confused_moments(const float* counts, float total, std::size_t index) const;
     /// confused_moments from the sums it forms first, sum_j c_j (M property)_j over the said classes
-    /// j (kMappedProperties floats, of which the first 5 are read): for cells whose sums were formed
+    /// j (kMappedProperties floats, of which the first kConfusionSums are read): for cells whose sums were formed
     /// in a batch (risk_seen_cells.hpp).
     ClassMoments confused_moments_from_sums(const float* sums, float total, std::size_t index) const;
     /// Row j of those properties (kMappedProperties floats): sum_k M[j][k] times lethal_k, t_k,

@@ -177,7 +177,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             detail::load_seen_cells(classes, counts, i, end - i, confused, batch);
             for (std::ptrdiff_t c = 0; c < end - i; ++c) {
                 for (std::size_t k = 0; k < k_count; ++k) p[k] = batch.counts[k * detail::kSeenBatch + static_cast<std::size_t>(c)];
-                for (std::size_t m = 0; m < 5; ++m) sums[m] = batch.sums[m][c];
+                for (std::size_t m = 0; m < detail::kConfusionSums; ++m) sums[m] = batch.sums[m][c];
                 price(i + c, p.data(), batch.total[c], confused ? sums : nullptr, confused ? batch.mapped.data() + c : nullptr);
             }
             i = end;

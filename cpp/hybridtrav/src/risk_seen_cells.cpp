@@ -22,7 +22,7 @@ HYBRIDTRAV_VECTOR_CLONES void load_seen_cells(const RiskClassModel& classes, con
         for (std::ptrdiff_t c = 0; c < n; ++c) total[c] += p[c];
     }
     if (!confused) return;
-    for (std::size_t i = 0; i < 5; ++i) {
+    for (std::size_t i = 0; i < kConfusionSums; ++i) {
         float* __restrict sums = batch.sums[i];
         std::fill(sums, sums + n, 0.0f);
         for (std::size_t j = 0; j < counts.size(); ++j) {

@@ -27,7 +27,7 @@ struct SeenCellBatch {
     /// (the CVaR's tail reads them through confused_probability_of)
     std::vector<float> mapped;
     float total[kSeenBatch];    ///< sum of the cell's counts, in class order
-    float sums[5][kSeenBatch];  ///< with confusion: the sums confused_moments_from_sums reads
+    float sums[kConfusionSums][kSeenBatch];  ///< with confusion: the sums confused_moments_from_sums reads
 };
 
 /// Reads cells [start, start + n) (n <= kSeenBatch) of the count layers `counts` (nullptr: the
