@@ -42,14 +42,10 @@ def rss_mib() -> float:
 
 
 def cpu_flags() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("flags"):
-                have = set(line.split(":", 1)[1].split())
-                return ", ".join(f for f in ("avx2", "fma", "avx512f") if f in have)
-    except OSError:
-        pass
-    return "?"
+    from hybridtrav.segmentation.cpu_inference import cpu_flags as flags_of_this_cpu
+
+    have = flags_of_this_cpu()
+    return ", ".join(f for f in ("avx2", "fma", "avx512f") if f in have) if have else "?"
 
 
 class LoopedDrive:

@@ -115,11 +115,9 @@ def _without_calibration_model(fusion):
 def _vector_path() -> str:
     """Which clone of the core's row loops this CPU runs (GCC target_clones, chosen at load time by the
     CPU: AVX2 where it has it, else the baseline x86-64 SSE2; cpp/hybridtrav/src/vector_clones.hpp)."""
-    try:
-        flags = next((line.split(":", 1)[1].split() for line in open("/proc/cpuinfo") if line.startswith("flags")), [])
-    except OSError:
-        flags = []
-    return "AVX2 clones of the row loops (run-time choice)" if "avx2" in flags else "baseline SSE2 row loops (no AVX2)"
+    from hybridtrav.segmentation.cpu_inference import cpu_flags
+
+    return "AVX2 clones of the row loops (run-time choice)" if "avx2" in cpu_flags() else "baseline SSE2 row loops (no AVX2)"
 
 
 def run(ctx) -> list[dict]:

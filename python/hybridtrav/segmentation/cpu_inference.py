@@ -15,12 +15,33 @@ from pathlib import Path
 
 import torch
 
-__all__ = ["cpu_supports_bf16", "choose_threads", "optimize_for_cpu", "cpu_description"]
+__all__ = ["cpu_supports_bf16", "choose_threads", "optimize_for_cpu", "cpu_description", "cpu_flags"]
 
 # The instruction-set flags that decide which inference variant wins (see autotune.py).
 _SPEED_FLAGS = (
     "avx2", "fma", "avx512f", "avx512_vnni", "avx_vnni", "avx512_bf16", "amx_bf16", "amx_int8"
 )
+
+
+def _cpuinfo(path: Path = Path("/proc/cpuinfo")) -> tuple[str, set[str]]:
+    """(model name, instruction-set flags) of the first CPU in ``path``; ("unknown CPU", {}) without it."""
+    model, flags = "unknown CPU", set()
+    try:
+        lines = path.read_text(errors="ignore").splitlines()
+    except OSError:
+        lines = []
+    for line in lines:
+        key, _, value = line.partition(":")
+        if key.strip() == "model name" and model == "unknown CPU":
+            model = value.strip()
+        elif key.strip() == "flags" and not flags:
+            flags = set(value.split())
+    return model, flags
+
+
+def cpu_flags() -> set[str]:
+    """The CPU's instruction-set flags (``avx2``, ``fma``, ...), empty where /proc/cpuinfo is missing."""
+    return _cpuinfo()[1]
 
 
 def cpu_supports_bf16() -> bool:
@@ -30,10 +51,7 @@ def cpu_supports_bf16() -> bool:
             return False
         return bool(torch.ops.mkldnn._is_mkldnn_bf16_supported())
     except (AttributeError, RuntimeError):
-        flags = ""
-        cpuinfo = Path("/proc/cpuinfo")
-        if cpuinfo.is_file():
-            flags = cpuinfo.read_text(errors="ignore")
+        flags = cpu_flags()
         return "avx512_bf16" in flags or "amx_bf16" in flags
 
 
@@ -71,15 +89,7 @@ def optimize_for_cpu(
 
 def cpu_description() -> str:
     """``<model name>, <n> cores, flags: ...`` with the speed-relevant flags present (from cpuinfo)."""
-    model, flags = "unknown CPU", set()
-    cpuinfo = Path("/proc/cpuinfo")
-    if cpuinfo.is_file():
-        for line in cpuinfo.read_text(errors="ignore").splitlines():
-            key, _, value = line.partition(":")
-            if key.strip() == "model name" and model == "unknown CPU":
-                model = value.strip()
-            elif key.strip() == "flags" and not flags:
-                flags = set(value.split())
+    model, flags = _cpuinfo()
     present = [f for f in _SPEED_FLAGS if f in flags]
     absent = [f for f in _SPEED_FLAGS if f not in flags]
     text = f"{model}, {os.cpu_count()} cores, flags: {' '.join(present) or 'none'}"
