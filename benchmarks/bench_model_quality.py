@@ -86,16 +86,16 @@ def score_set(segmenter, name: str, pairs, cpu: str) -> list[dict]:
         {"figure": f"{name}: pixel accuracy", "value": 100 * iou.pixel_accuracy, "unit": "%",
          "target": ">= 70 % (real frame)" if "real" in name else "", "note": ""},
     ]  # fmt: skip
-    present = []
+    absent = []
     for class_name in HAZARDS:
         k = list(TRAIN_CLASS_NAMES).index(class_name)
         if np.isfinite(iou.iou[k]):
             rows.append({"figure": f"{name}: {class_name} IoU", "value": 100 * float(iou.iou[k]),
                          "unit": "%", "target": ">= 60 %", "note": ""})  # fmt: skip
         else:
-            present.append(class_name)
-    if present:
-        rows[0]["note"] += f"; absent from this set: {', '.join(present)}"
+            absent.append(class_name)
+    if absent:
+        rows[0]["note"] += f"; absent from this set: {', '.join(absent)}"
     others = [
         f"{n} {100 * v:.1f}"
         for n, v in zip(TRAIN_CLASS_NAMES, iou.iou)
