@@ -39,6 +39,22 @@ TEST(GridMap, LayersStartAsFillValue) {
     EXPECT_THROW(map.remove_layer("cost"), std::out_of_range);
 }
 
+TEST(GridMap, LayerForOverwriteIsTheMapsStorageAndFollowsMoves) {
+    GridMap map = numbered_map();
+    float* w = map.add_layer_for_overwrite("w");
+    EXPECT_EQ(w, map.raw_data("w"));
+    EXPECT_EQ(map.layer("w").rows(), 3);
+    EXPECT_EQ(map.layer("w").cols(), 4);
+    EXPECT_EQ(map.layer_names(), (std::vector<std::string>{"v", "w"}));
+    for (int i = 0; i < 12; ++i) w[i] = static_cast<float>(i);  // written in buffer order
+    EXPECT_EQ(map.at("w", {2, 1}), 9.0f);
+    map.move_to(map.center() + Eigen::Vector2d(1.0, 0.0));  // one column along x: the new column is unknown, the rest kept
+    EXPECT_EQ(map.at("w", {2, 0}), 9.0f);
+    EXPECT_TRUE(std::isnan(map.at("w", {2, 3})));
+    EXPECT_THROW(map.add_layer_for_overwrite("v"), std::invalid_argument);
+    EXPECT_THROW(map.add_layer_for_overwrite(""), std::invalid_argument);
+}
+
 TEST(GridMap, MoveByOneColumnAlongX) {
     GridMap map = numbered_map();
     const Eigen::Vector2d before = map.center();

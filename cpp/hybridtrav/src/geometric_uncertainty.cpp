@@ -27,8 +27,9 @@ const LayerMatrix& input(GridMap& map, const char* name) {
     return map.layer(name);
 }
 
+// Every output cell is written (each row of the sweep, every column), so a new layer needs no fill.
 LayerMatrix& output(GridMap& map, const char* name) {
-    if (!map.has_layer(name)) map.add_layer(name);
+    if (!map.has_layer(name)) map.add_layer_for_overwrite(name);
     return map.layer(name);
 }
 
@@ -191,16 +192,14 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     const int fit_half = window_half_width(g.plane_fit_radius, res);
     const int first_half = window_half_width(g.step_first_radius, res);
     const int second_half = window_half_width(g.step_second_radius, res);
-    for (const char* name : {kSlopeExceedProbability, kRoughnessExceedProbability, kStepExceedProbability,
-                             kGeometricLethalProbability, kGeometricSafeCost}) {
-        if (!map.has_layer(name)) map.add_layer(name);
-    }
+    // (the inputs first: a missing one throws before any output layer exists)
     const LayerMatrix& slope = input(map, "slope");
     const LayerMatrix& roughness = input(map, "roughness");
     const LayerMatrix& step = input(map, "step_height");
     const LayerMatrix& variance = input(map, "variance");
     const LayerMatrix& lower = input(map, "lower_bound");
     const LayerMatrix& upper = input(map, "upper_bound");
+    const LayerMatrix& elevation = input(map, "elevation");
 
     const double side = 2.0 * fit_half + 1.0;
     const double sxx = res * res * side * fit_half * (fit_half + 1.0) * side / 3.0;
@@ -225,7 +224,6 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     const bool definition = config.lethal_event == LethalEvent::kDefinition;
     const Limits limits{inv_sxx, inv_dof2, step_scale2, tan_crit, s_crit, r_crit, h_crit, w1, w2, w3, definition ? 1 : 0};
     const int cols = static_cast<int>(slope.cols());
-    const LayerMatrix& elevation = input(map, "elevation");
     detail::DefinitionLimits definition_limits;
     definition_limits.h_crit = h_crit;
     definition_limits.tan_crit = tan_crit;

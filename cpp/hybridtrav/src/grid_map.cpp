@@ -29,14 +29,21 @@ GridMap::GridMap(const Eigen::Vector2d& length, double resolution, const Eigen::
     : geometry_(make_geometry(length, resolution, center)) {}
 
 void GridMap::add_layer(const std::string& name, float fill) {
+    add_layer_for_overwrite(name);
+    find_layer(name).setConstant(fill);
+}
+
+float* GridMap::add_layer_for_overwrite(const std::string& name) {
     if (name.empty()) {
         throw std::invalid_argument("GridMap layer name must not be empty");
     }
     if (has_layer(name)) {
         throw std::invalid_argument("GridMap already has a layer '" + name + "'");
     }
-    layers_.emplace(name, LayerMatrix::Constant(geometry_.rows, geometry_.cols, fill));
+    // (Eigen leaves a matrix sized by its constructor uninitialised)
+    LayerMatrix& added = layers_.emplace(name, LayerMatrix(geometry_.rows, geometry_.cols)).first->second;
     layer_order_.push_back(name);
+    return added.data();
 }
 
 void GridMap::remove_layer(const std::string& name) {

@@ -68,8 +68,12 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         const std::string name = class_count_layer(config.class_ids[k]);
         if (evidence.has_layer(name)) counts[k] = evidence.raw_data(name);
     }
+    const detail::RiskClassModel classes(config);
+    // The ground's slope picks a cell's prior (the pooled one without slope priors).
+    const float* slope = classes.by_slope() ? read(map, "slope", "map (the slope priors read it)") : nullptr;
+    // (after every check: the new layers are not filled, as every cell of them is written below)
     for (const char* name : {kTraversableProbability, kExpectedCost, kRiskCost, kSemanticExpectedCost, kSemanticCostStd}) {
-        if (!map.has_layer(name)) map.add_layer(name);
+        if (!map.has_layer(name)) map.add_layer_for_overwrite(name);
     }
     float* traversable = map.raw_data(kTraversableProbability);
     float* expected = map.raw_data(kExpectedCost);
@@ -77,11 +81,8 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
     float* sem_mean = map.raw_data(kSemanticExpectedCost);
     float* sem_std = map.raw_data(kSemanticCostStd);
 
-    const detail::RiskClassModel classes(config);
     const auto tail = static_cast<float>(1.0 - config.cvar_alpha);
     const auto a = static_cast<float>(config.semantic_weight);
-    // The ground's slope picks a cell's prior (the pooled one without slope priors).
-    const float* slope = classes.by_slope() ? read(map, "slope", "map (the slope priors read it)") : nullptr;
     const std::vector<float>& cost = classes.cost();
     std::vector<float> p(k_count);
 

@@ -36,6 +36,11 @@ public:
     /// Add a layer filled with `fill` (NaN: unknown). Throws std::invalid_argument for an empty or
     /// duplicate name.
     void add_layer(const std::string& name, float fill = std::numeric_limits<float>::quiet_NaN());
+    /// Add a layer whose values are unspecified until the caller writes them: for a computation
+    /// that writes every cell of its output layer anyway (the fill of `add_layer` is then a wasted
+    /// pass over the layer, e.g. ten 640 kB layers a frame for the risk layers). The same errors
+    /// as `add_layer`; returns the new layer's storage (buffer order, as `raw_data`).
+    float* add_layer_for_overwrite(const std::string& name);
     /// Remove a layer; throws std::out_of_range when it does not exist.
     void remove_layer(const std::string& name);
     bool has_layer(const std::string& name) const { return layers_.count(name) != 0; }
