@@ -56,6 +56,9 @@ public:
     /// prior_of_slope of n slopes at once (a loop per edge, which vectorises).
     void priors_of_slopes(const float* slope, std::ptrdiff_t n, unsigned char* out) const;
     bool has_confusion() const { return !confusion_t_.empty(); }
+    /// Whether confused_moments_from_sums reads the non-lethal sums (4 and 5 of kConfusionSums):
+    /// only when lethal classes may cost less than 1 (else they follow from the lethal mass).
+    bool reads_safe_sums() const { return lethal_below_one_; }
     /// A seen cell without confusion: `p` holds its counts (in class order, unknown read as 0) summing
     /// to `total` > 0; on return p is the posterior under prior `index`.
     ClassMoments posterior(float* p, float total, std::size_t index) const;

@@ -87,9 +87,10 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
     std::vector<float> p(k_count);
 
     // Cell i (map storage) whose counts are p (unknown read as 0; all 0 if never seen) summing to
-    // total; `confusion_sums` and `mapped`: its confusion sums and mapped counts (stride kSeenBatch)
-    // if formed in a batch (risk_seen_cells.hpp), else nullptr.
-    const auto price = [&](std::ptrdiff_t i, float* p, float total, const float* confusion_sums, const float* mapped) {
+    // total; `confusion_sums`: its confusion sums if formed in a batch (risk_seen_cells.hpp), and then
+    // `batch` and `in_batch` say where its mapped counts are formed (p is not read then); else nullptr.
+    const auto price = [&](std::ptrdiff_t i, float* p, float total, const float* confusion_sums,
+                           detail::SeenCellBatch* batch, std::ptrdiff_t in_batch) {
         float pg = p_geo[i], gsafe = safe[i];
         const bool seen = total > 0.0f;
         const bool geo_known = std::isfinite(pg) && (pg == 1.0f || std::isfinite(gsafe));
@@ -131,7 +132,8 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             if (taken >= tail) break;
             const std::size_t k = safe_order[s];
             const float qk = !confused ? q[k]
-                             : mapped ? classes.confused_probability_of(k, mapped[s * detail::kSeenBatch], total, prior_index)
+                             : batch ? classes.confused_probability_of(
+                                                 k, detail::seen_mapped_counts(classes, *batch, s)[in_batch], total, prior_index)
                                       : classes.confused_probability(k, p, total, prior_index);
             const float t = std::min(safe_scale * qk, tail - taken);
             tail_cost += t * (wa * cost[k] + wb * gsafe);
@@ -151,7 +153,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
                 total += p[k];
             }
         }
-        price(i, p.data(), total, nullptr, nullptr);
+        price(i, p.data(), total, nullptr, nullptr, 0);
     };
     if (same_storage_order(map, evidence)) {  // the usual case: linear passes over the storage
         const auto cells = static_cast<std::ptrdiff_t>(g.rows) * g.cols;
@@ -168,20 +170,26 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         const bool confused = classes.has_confusion();
         detail::SeenCellBatch batch(k_count, confused ? classes.safe_order().size() : 0);
         float sums[detail::kMappedProperties] = {};
-        for (std::ptrdiff_t i = 0; i < cells;) {
-            if (!(seen_total[i] > 0.0f)) {
-                ++i;
-                continue;
-            }
+        const auto next_seen = [&](std::ptrdiff_t from) {
+            while (from < cells && !(seen_total[from] > 0.0f)) ++from;
+            return from;
+        };
+        for (std::ptrdiff_t i = next_seen(0); i < cells;) {
             std::ptrdiff_t end = i + 1;
             while (end < cells && end - i < detail::kSeenBatch && seen_total[end] > 0.0f) ++end;
             detail::load_seen_cells(classes, counts, i, end - i, confused, batch);
+            const std::ptrdiff_t next = next_seen(end);
+            if (next < cells) detail::prefetch_seen_cells(counts, next, cells);  // read while this batch is priced
             for (std::ptrdiff_t c = 0; c < end - i; ++c) {
+                if (confused) {  // (the sums and mapped counts stand for the counts)
+                    for (std::size_t m = 0; m < detail::kConfusionSums; ++m) sums[m] = batch.sums[m][c];
+                    price(i + c, nullptr, batch.total[c], sums, &batch, c);
+                    continue;
+                }
                 for (std::size_t k = 0; k < k_count; ++k) p[k] = batch.counts[k * detail::kSeenBatch + static_cast<std::size_t>(c)];
-                for (std::size_t m = 0; m < detail::kConfusionSums; ++m) sums[m] = batch.sums[m][c];
-                price(i + c, p.data(), batch.total[c], confused ? sums : nullptr, confused ? batch.mapped.data() + c : nullptr);
+                price(i + c, p.data(), batch.total[c], nullptr, nullptr, 0);
             }
-            i = end;
+            i = next;
         }
         return;
     }

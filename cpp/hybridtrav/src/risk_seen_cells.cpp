@@ -9,6 +9,8 @@ namespace hybridtrav::detail {
 
 HYBRIDTRAV_VECTOR_CLONES void load_seen_cells(const RiskClassModel& classes, const std::vector<const float*>& counts,
                                               std::ptrdiff_t start, std::ptrdiff_t n, bool confused, SeenCellBatch& batch) {
+    batch.cells = n;
+    batch.mapped_ready = 0;
     float* __restrict total = batch.total;
     std::fill(total, total + n, 0.0f);
     for (std::size_t k = 0; k < counts.size(); ++k) {
@@ -22,7 +24,8 @@ HYBRIDTRAV_VECTOR_CLONES void load_seen_cells(const RiskClassModel& classes, con
         for (std::ptrdiff_t c = 0; c < n; ++c) total[c] += p[c];
     }
     if (!confused) return;
-    for (std::size_t i = 0; i < kConfusionSums; ++i) {
+    const std::size_t sums_read = classes.reads_safe_sums() ? kConfusionSums : 3;  // (lethal, t, t^2 always)
+    for (std::size_t i = 0; i < sums_read; ++i) {
         float* __restrict sums = batch.sums[i];
         std::fill(sums, sums + n, 0.0f);
         for (std::size_t j = 0; j < counts.size(); ++j) {
@@ -31,16 +34,31 @@ HYBRIDTRAV_VECTOR_CLONES void load_seen_cells(const RiskClassModel& classes, con
             for (std::ptrdiff_t c = 0; c < n; ++c) sums[c] += p[c] * property;
         }
     }
-    const std::vector<std::size_t>& safe = classes.safe_order();
-    for (std::size_t s = 0; s < safe.size(); ++s) {
-        const float* column = classes.confusion_column(safe[s]);
-        float* __restrict mapped = batch.mapped.data() + s * kSeenBatch;
+}
+
+HYBRIDTRAV_VECTOR_CLONES const float* seen_mapped_counts(const RiskClassModel& classes, SeenCellBatch& batch, std::size_t s) {
+    const std::size_t k_count = classes.classes();
+    const std::ptrdiff_t n = batch.cells;
+    for (; batch.mapped_ready <= s; ++batch.mapped_ready) {
+        const float* column = classes.confusion_column(classes.safe_order()[batch.mapped_ready]);
+        float* __restrict mapped = batch.mapped.data() + batch.mapped_ready * kSeenBatch;
         std::fill(mapped, mapped + n, 0.0f);
-        for (std::size_t j = 0; j < counts.size(); ++j) {
+        for (std::size_t j = 0; j < k_count; ++j) {
             const float m = column[j];
             const float* __restrict p = batch.counts.data() + j * kSeenBatch;
             for (std::ptrdiff_t c = 0; c < n; ++c) mapped[c] += p[c] * m;
         }
+    }
+    return batch.mapped.data() + s * kSeenBatch;
+}
+
+void prefetch_seen_cells(const std::vector<const float*>& counts, std::ptrdiff_t start, std::ptrdiff_t cells) {
+    constexpr std::ptrdiff_t kFloatsPerLine = 16;  // 64-byte cache lines
+    const std::ptrdiff_t end = std::min(start + kSeenBatch, cells);
+    for (const float* layer : counts) {
+        if (layer == nullptr) continue;
+        for (std::ptrdiff_t c = start; c < end; c += kFloatsPerLine) __builtin_prefetch(layer + c);
+        __builtin_prefetch(layer + end - 1);  // (a run that is not line-aligned ends in one more line)
     }
 }
 

@@ -8,6 +8,12 @@
 // contiguous run, and the cells' chains run side by side in the vector unit. The float operations
 // and their order per cell are the cell loop's (a count of 0, which the cell loop skips, adds exactly
 // +0 to sums that are never -0), so the results are the same bit for bit.
+//
+// What is formed only when it is read: the mapped count of a non-lethal class (the CVaR's tail walks
+// the classes from the most expensive and stops when its mass is full, mostly after a few) is formed
+// for the batch when a cell of it first reads that class; the non-lethal sums only when the class
+// model reads them. And the count layers (K runs far apart in memory, most of the batch's time
+// waiting on them) are prefetched a batch ahead.
 
 #include <cstddef>
 #include <vector>
@@ -23,16 +29,26 @@ struct SeenCellBatch {
     SeenCellBatch(std::size_t classes, std::size_t safe_classes)
         : counts(classes * kSeenBatch), mapped(safe_classes * kSeenBatch) {}
     std::vector<float> counts;  ///< class k of cell c at k * kSeenBatch + c (unknown read as 0)
-    /// with confusion: sum_j counts_j M[j][k] of the s-th class of safe_order() at s * kSeenBatch + c
-    /// (the CVaR's tail reads them through confused_probability_of)
+    /// with confusion: sum_j counts_j M[j][k] of the s-th class of safe_order() at s * kSeenBatch + c,
+    /// for s < mapped_ready (seen_mapped_counts forms the others)
     std::vector<float> mapped;
-    float total[kSeenBatch];    ///< sum of the cell's counts, in class order
-    float sums[kConfusionSums][kSeenBatch];  ///< with confusion: the sums confused_moments_from_sums reads
+    std::size_t mapped_ready = 0;
+    std::ptrdiff_t cells = 0;   ///< cells in the batch
+    float total[kSeenBatch] = {};  ///< sum of the cell's counts, in class order
+    /// with confusion: the sums confused_moments_from_sums reads (the non-lethal two only if it reads them)
+    float sums[kConfusionSums][kSeenBatch] = {};
 };
 
 /// Reads cells [start, start + n) (n <= kSeenBatch) of the count layers `counts` (nullptr: the
-/// class has no layer, count 0); with `confused`, the confusion sums and mapped counts too.
+/// class has no layer, count 0); with `confused`, the confusion sums too.
 void load_seen_cells(const RiskClassModel& classes, const std::vector<const float*>& counts, std::ptrdiff_t start,
                      std::ptrdiff_t n, bool confused, SeenCellBatch& batch);
+
+/// The batch's mapped counts of the s-th class of classes.safe_order() (kSeenBatch stride, the
+/// batch's cells first), formed on the first call for s.
+const float* seen_mapped_counts(const RiskClassModel& classes, SeenCellBatch& batch, std::size_t s);
+
+/// Asks the memory system for the count layers' cells [start, start + kSeenBatch) ahead of their use.
+void prefetch_seen_cells(const std::vector<const float*>& counts, std::ptrdiff_t start, std::ptrdiff_t cells);
 
 }  // namespace hybridtrav::detail
