@@ -25,6 +25,6 @@ hybridtrav_set_warnings(hybridtrav_core)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set_source_files_properties(
     src/geometric_uncertainty.cpp src/uncertainty_windows.cpp src/lethal_definition_rows.cpp src/risk_prior_cells.cpp
-    src/gaussian_tail_rows.cpp src/risk_fusion.cpp src/risk_class_model.cpp
+    src/gaussian_tail_rows.cpp src/risk_fusion.cpp src/risk_class_model.cpp src/filter_step_on_demand.cpp
     PROPERTIES COMPILE_OPTIONS "-fno-trapping-math;-fno-math-errno")
 endif()

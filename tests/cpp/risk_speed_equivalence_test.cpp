@@ -80,6 +80,7 @@ TEST(RiskSpeedEquivalence, WindowSweepEqualsTheSlidingPasses) {
         sliding_range(z, halves.first, range);
         sliding_max(range, halves.second, step_raw);
         LayerMatrix got_var(z.rows(), z.cols()), got_upper(z.rows(), z.cols()), got_raw(z.rows(), z.cols());
+        LayerMatrix wheel_upper(z.rows(), z.cols()), wheel_range(z.rows(), z.cols());
         int next_row = 0;
         sweep_uncertainty_windows(v, lo, up, z, halves, [&](const UncertaintyWindowRow& row) {
             ASSERT_EQ(row.row, next_row++);
@@ -87,6 +88,8 @@ TEST(RiskSpeedEquivalence, WindowSweepEqualsTheSlidingPasses) {
                 got_var(row.row, c) = row.var_max[c];
                 got_upper(row.row, c) = row.step_upper[c];
                 got_raw(row.row, c) = row.step_raw[c];
+                wheel_upper(row.row, c) = row.wheel_upper[c];
+                wheel_range(row.row, c) = row.wheel_range[c];
             }
         });
         EXPECT_EQ(next_row, z.rows());
@@ -95,6 +98,24 @@ TEST(RiskSpeedEquivalence, WindowSweepEqualsTheSlidingPasses) {
         expect_same_bits(got_var, var_max, "var_max" + tag);
         expect_same_bits(got_upper, step_upper, "step_upper" + tag);
         expect_same_bits(got_raw, step_raw, "step_raw" + tag);
+        // without the second window: the same two values cell by cell, the rest unchanged
+        UncertaintyWindowHalves on_demand = halves;
+        on_demand.second_on_demand = true;
+        LayerMatrix demand_var(z.rows(), z.cols()), demand_wheel_upper(z.rows(), z.cols()), demand_wheel_range(z.rows(), z.cols());
+        sweep_uncertainty_windows(v, lo, up, z, on_demand, [&](const UncertaintyWindowRow& row) {
+            ASSERT_EQ(row.step_upper, nullptr);
+            for (int c = 0; c < static_cast<int>(z.cols()); ++c) {
+                demand_var(row.row, c) = row.var_max[c];
+                demand_wheel_upper(row.row, c) = row.wheel_upper[c];
+                demand_wheel_range(row.row, c) = row.wheel_range[c];
+                second_window_at(row, c, got_upper(row.row, c), got_raw(row.row, c));
+            }
+        });
+        expect_same_bits(demand_var, var_max, "on demand var_max" + tag);
+        expect_same_bits(demand_wheel_upper, wheel_upper, "on demand wheel_upper" + tag);
+        expect_same_bits(demand_wheel_range, wheel_range, "on demand wheel_range" + tag);
+        expect_same_bits(got_upper, step_upper, "on demand step_upper" + tag);
+        expect_same_bits(got_raw, step_raw, "on demand step_raw" + tag);
     }
 }
 

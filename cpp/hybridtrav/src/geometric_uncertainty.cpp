@@ -11,6 +11,7 @@
 #include "hybridtrav/plane_fit.hpp"
 #include "hybridtrav/uncertainty_windows.hpp"
 #include "exceedance_screen.hpp"
+#include "filter_step_on_demand.hpp"
 #include "lethal_definition_rows.hpp"
 #include "vector_clones.hpp"
 
@@ -52,9 +53,10 @@ using detail::kNeedsTan;
 
 // The three exceedances of one row: screened in vectorised loops, then the tail (or a tan, for a
 // slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats, `work` 3 cols ints.
+// (kDefinition: the step only where it is read, filter_step_on_demand.hpp; `elevation` is read then)
 HYBRIDTRAV_VECTOR_CLONES void exceedance_row(const Limits l, int cols, const float* __restrict slope, const float* __restrict roughness,
-                    const float* __restrict step, const UncertaintyWindowRow& windows, float* __restrict p_slope,
-                    float* __restrict p_rough, float* __restrict p_step, float* __restrict scratch,
+                    const float* __restrict step, const float* __restrict elevation, const UncertaintyWindowRow& windows,
+                    float* __restrict p_slope, float* __restrict p_rough, float* __restrict p_step, float* __restrict scratch,
                     int* __restrict work) {
     float* __restrict var_g = scratch;
     float* __restrict z_rough = scratch + cols;
@@ -80,13 +82,18 @@ HYBRIDTRAV_VECTOR_CLONES void exceedance_row(const Limits l, int cols, const flo
         const float r = roughness[c], v = std::max(var_max[c], 0.0f);
         p_rough[c] = screened_exceedance(r, (r * r + v) * l.inv_dof2, l.r_crit, z_rough[c]);
     }
-    for (int c = 0; c < cols; ++c) {  // the step's variance first (a loop with fewer selects vectorises)
-        const float v = std::max(var_max[c], 0.0f);
-        const float spread = windows.step_upper[c] - windows.step_raw[c];
-        const float var_h = spread - spread == 0.0f ? spread * spread * l.step_scale2 : 2.0f * v;
-        z_step[c] = spread < 0.0f ? 0.0f : var_h;
+    if (windows.step_upper == nullptr) {
+        detail::filter_step_on_demand(l.h_crit, l.step_scale2, cols, elevation, slope, roughness, step, windows, p_step,
+                                      z_step, work);
+    } else {
+        for (int c = 0; c < cols; ++c) {  // the step's variance first (a loop with fewer selects vectorises)
+            const float v = std::max(var_max[c], 0.0f);
+            const float spread = windows.step_upper[c] - windows.step_raw[c];
+            const float var_h = spread - spread == 0.0f ? spread * spread * l.step_scale2 : 2.0f * v;
+            z_step[c] = spread < 0.0f ? 0.0f : var_h;
+        }
+        for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(step[c], z_step[c], l.h_crit, z_step[c]);
     }
-    for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(step[c], z_step[c], l.h_crit, z_step[c]);
     // The cells that need a tan or a tail, listed branch-free first: tested cell by cell, the three
     // unpredictable branches per cell cost more than the row's vectorised loops together.
     int* __restrict need = work;
@@ -240,7 +247,7 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
         const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
         const float *s = slope.data() + offset, *r = roughness.data() + offset, *h = step.data() + offset;
         float *ps = p_slope.data() + offset, *pr = p_rough.data() + offset, *ph = p_step.data() + offset;
-        exceedance_row(limits, cols, s, r, h, windows, ps, pr, ph, scratch.data(), work.data());
+        exceedance_row(limits, cols, s, r, h, elevation.data() + offset, windows, ps, pr, ph, scratch.data(), work.data());
         combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
         if (definition) {  // after combine_row: the safe cost and which cells are known stay the filter's
             // (exceedance_row left the filter step's z in scratch[2 cols, 3 cols); combine_row used less)
@@ -248,7 +255,8 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
             detail::definition_row(definition_limits, elevation, variance, io, scratch.data() + 3 * cols);
         }
     };
-    sweep_uncertainty_windows(variance, lower, upper, elevation, {fit_half, first_half, second_half}, cell_row);
+    // (kDefinition reads the filter's second window at a few cells only: formed there, on demand)
+    sweep_uncertainty_windows(variance, lower, upper, elevation, {fit_half, first_half, second_half, definition}, cell_row);
 }
 
 }  // namespace hybridtrav

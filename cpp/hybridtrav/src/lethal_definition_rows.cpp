@@ -142,7 +142,11 @@ HYBRIDTRAV_VECTOR_CLONES void definition_row(const DefinitionLimits l, const Lay
         const float filter = zc - zc == 0.0f ? old : kNaN;
         p_slope[c] = p == p ? p : filter;
     }
-    for (int c = 0; c < cols; ++c) {  // (the filter's deferred value where it stays: a few edge cells)
+    // The filter's deferred value where it stays: a few edge cells, found by a vectorised count first
+    // (a branch per cell cost more than the loops around it).
+    int deferred = 0;
+    for (int c = 0; c < cols; ++c) deferred += p_slope[c] == kNeedsTan ? 1 : 0;
+    for (int c = 0; deferred > 0 && c < cols; ++c) {
         if (p_slope[c] == kNeedsTan) p_slope[c] = filter_slope(l, io, old_slope, c);
     }
     // The wheel window's step (NaN where the cell's own elevation is unknown).

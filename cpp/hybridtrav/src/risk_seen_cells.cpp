@@ -36,7 +36,7 @@ HYBRIDTRAV_VECTOR_CLONES void load_seen_cells(const RiskClassModel& classes, con
     }
 }
 
-HYBRIDTRAV_VECTOR_CLONES const float* seen_mapped_counts(const RiskClassModel& classes, SeenCellBatch& batch, std::size_t s) {
+HYBRIDTRAV_VECTOR_CLONES void form_seen_mapped_counts(const RiskClassModel& classes, SeenCellBatch& batch, std::size_t s) {
     const std::size_t k_count = classes.classes();
     const std::ptrdiff_t n = batch.cells;
     for (; batch.mapped_ready <= s; ++batch.mapped_ready) {
@@ -49,7 +49,6 @@ HYBRIDTRAV_VECTOR_CLONES const float* seen_mapped_counts(const RiskClassModel& c
             for (std::ptrdiff_t c = 0; c < n; ++c) mapped[c] += p[c] * m;
         }
     }
-    return batch.mapped.data() + s * kSeenBatch;
 }
 
 void prefetch_seen_cells(const std::vector<const float*>& counts, std::ptrdiff_t start, std::ptrdiff_t cells) {

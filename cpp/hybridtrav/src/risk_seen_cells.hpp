@@ -44,9 +44,15 @@ struct SeenCellBatch {
 void load_seen_cells(const RiskClassModel& classes, const std::vector<const float*>& counts, std::ptrdiff_t start,
                      std::ptrdiff_t n, bool confused, SeenCellBatch& batch);
 
-/// The batch's mapped counts of the s-th class of classes.safe_order() (kSeenBatch stride, the
-/// batch's cells first), formed on the first call for s.
-const float* seen_mapped_counts(const RiskClassModel& classes, SeenCellBatch& batch, std::size_t s);
+/// Forms the batch's mapped counts of the classes mapped_ready..s of classes.safe_order().
+void form_seen_mapped_counts(const RiskClassModel& classes, SeenCellBatch& batch, std::size_t s);
+
+/// The batch's mapped counts of the s-th class of classes.safe_order() (the batch's cells), formed
+/// on the first call for s. (Inline: the CVaR walk asks for one class of one cell at a time.)
+inline const float* seen_mapped_counts(const RiskClassModel& classes, SeenCellBatch& batch, std::size_t s) {
+    if (s >= batch.mapped_ready) form_seen_mapped_counts(classes, batch, s);
+    return batch.mapped.data() + s * kSeenBatch;
+}
 
 /// Asks the memory system for the count layers' cells [start, start + kSeenBatch) ahead of their use.
 void prefetch_seen_cells(const std::vector<const float*>& counts, std::ptrdiff_t start, std::ptrdiff_t cells);

@@ -164,39 +164,74 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
             row_max(line.window_start(hf), cols, hf, var.row(q));
         }
     };
+    const bool on_demand = halves.second_on_demand;
     const auto stage_b_until = [&](int t_last) {
         for (; next_b <= std::min(t_last, rows - 1); ++next_b) {
             const int t = next_b;
             stage_a_until(t + h1);
+            // (on demand the first window's fields go straight to their rings: no second window pass)
+            float* up_values = on_demand ? wheel_up.row(t) : up_line.values();
+            float* z_values = on_demand ? wheel_z.row(t) : z_line.values();
             column_max(up, t, h1, rows, cols, a.data());
             column_max(neg_low, t, h1, rows, cols, b.data());
-            float* up_values = up_line.values();
             for (int c = 0; c < cols; ++c) up_values[c] = finite_or_lowest(a[c] + b[c]);  // max upper - min lower
             column_max(z_max, t, h1, rows, cols, a.data());
             column_max(z_neg, t, h1, rows, cols, b.data());
-            float* z_values = z_line.values();
             for (int c = 0; c < cols; ++c) z_values[c] = finite_or_lowest(a[c] + b[c]);  // max z - min z
+            if (on_demand) continue;
             std::copy(up_values, up_values + cols, wheel_up.row(t));  // the first window alone
             std::copy(z_values, z_values + cols, wheel_z.row(t));
             row_max(up_line.window_start(h2), cols, h2, step_up.row(t));
             row_max(z_line.window_start(h2), cols, h2, step_z.row(t));
         }
     };
+    std::vector<const float*> window_up(static_cast<std::size_t>(2 * h2 + 1)), window_z(window_up.size());
     for (int s = 0; s < rows; ++s) {
         stage_b_until(s + h2);
         stage_a_until(s + hf);
         column_max(var, s, hf, rows, cols, var_out.data());
-        column_max(step_up, s, h2, rows, cols, up_out.data());
-        column_max(step_z, s, h2, rows, cols, z_out.data());
         to_nan_if_unknown(var_out.data(), cols);
-        to_nan_if_unknown(up_out.data(), cols);
-        to_nan_if_unknown(z_out.data(), cols);
+        UncertaintyWindowRow out{s, var_out.data(), nullptr, nullptr, wheel_up_out.data(), wheel_z_out.data()};
+        if (on_demand) {  // the rings hold the rows [s - h2, s + h2] (slots_b = 2 h2 + 2)
+            const int first = std::max(0, s - h2), last = std::min(rows - 1, s + h2);
+            for (int t = first; t <= last; ++t) {
+                window_up[static_cast<std::size_t>(t - first)] = wheel_up.row(t);
+                window_z[static_cast<std::size_t>(t - first)] = wheel_z.row(t);
+            }
+            out.first_upper_rows = window_up.data();
+            out.first_range_rows = window_z.data();
+            out.window_rows = last - first + 1;
+            out.second = h2;
+            out.cols = cols;
+        } else {
+            column_max(step_up, s, h2, rows, cols, up_out.data());
+            column_max(step_z, s, h2, rows, cols, z_out.data());
+            to_nan_if_unknown(up_out.data(), cols);
+            to_nan_if_unknown(z_out.data(), cols);
+            out.step_upper = up_out.data();
+            out.step_raw = z_out.data();
+        }
         std::copy(wheel_up.row(s), wheel_up.row(s) + cols, wheel_up_out.data());
         std::copy(wheel_z.row(s), wheel_z.row(s) + cols, wheel_z_out.data());
         to_nan_if_unknown(wheel_up_out.data(), cols);
         to_nan_if_unknown(wheel_z_out.data(), cols);
-        emit(UncertaintyWindowRow{s, var_out.data(), up_out.data(), z_out.data(), wheel_up_out.data(), wheel_z_out.data()});
+        emit(out);
     }
+}
+
+void second_window_at(const UncertaintyWindowRow& row, int c, float& step_upper, float& step_raw) {
+    // The maxima over the same cells as the sweep's row and column passes (max is exact: the same
+    // value, whatever the order), -inf standing for unknown until the end.
+    const int first = std::max(0, c - row.second), last = std::min(row.cols - 1, c + row.second);
+    float up = kLowest, z = kLowest;
+    for (int t = 0; t < row.window_rows; ++t) {
+        for (int k = first; k <= last; ++k) {
+            up = std::max(up, row.first_upper_rows[t][k]);
+            z = std::max(z, row.first_range_rows[t][k]);
+        }
+    }
+    step_upper = up == kLowest ? kNaN : up;
+    step_raw = z == kLowest ? kNaN : z;
 }
 
 }  // namespace hybridtrav

@@ -9,6 +9,10 @@
 //   wheel_upper = sliding_max(upper, first_half) - sliding_min(lower, first_half)
 //   wheel_range = sliding_range(elevation, first_half)
 // (the last two are the first window alone: the step of docs/lethal.md's wheel window)
+// With `second_on_demand` the sweep skips the second window (step_upper and step_raw are then null)
+// and `second_window_at` gives the same two values for the cells a caller asks for: the lethal
+// definition's mode reads the filter's step only where it may decide (geometric_uncertainty.cpp), a
+// few cells, and the second window was a third of the sweep.
 // (NaN where a window holds no finite value; windows clipped at the grid edge). Why a separate
 // sweep: the six separate passes wrote five 160,000-cell temporaries per call for a 400 x 400 map
 // (memory traffic, and fresh pages for the allocator to fault in on every frame); here every input
@@ -29,6 +33,7 @@ struct UncertaintyWindowHalves {
     int fit = 1;     ///< half-width of the plane fit window (variance maximum)
     int first = 1;   ///< the step's max - min window
     int second = 1;  ///< the step's correction window
+    bool second_on_demand = false;  ///< skip the second window; second_window_at gives it per cell
 };
 
 /// One output row of the sweep: pointers to `cols` values each, valid during the call only.
@@ -39,7 +44,18 @@ struct UncertaintyWindowRow {
     const float* step_raw = nullptr;
     const float* wheel_upper = nullptr;
     const float* wheel_range = nullptr;
+    // With second_on_demand, for second_window_at: the first window's two step fields (-inf where
+    // unknown) of the rows [row - second, row + second] clipped to the grid, `window_rows` of them.
+    const float* const* first_upper_rows = nullptr;
+    const float* const* first_range_rows = nullptr;
+    int window_rows = 0;
+    int second = 0;
+    int cols = 0;
 };
+
+/// step_upper and step_raw of column c of a row emitted with second_on_demand, the same values as
+/// the sweep without it gives (NaN where unknown).
+void second_window_at(const UncertaintyWindowRow& row, int c, float& step_upper, float& step_raw);
 
 /// Runs the sweep over matrices of equal size (storage order, as sliding_extrema.hpp) and calls
 /// `emit` once per row, in order 0, 1, ... Throws std::invalid_argument for a half-width < 0 or
