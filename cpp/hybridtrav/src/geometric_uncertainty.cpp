@@ -134,13 +134,19 @@ HYBRIDTRAV_VECTOR_CLONES void combine_row(const Limits l, int cols, const float*
                  float* __restrict scratch) {
     float* __restrict partial = scratch;  // (1 - P_s)(1 - P_r), then P_lethal
     float* __restrict cost = scratch + cols;
-    for (int c = 0; c < cols; ++c) {  // an unknown term adds nothing to P_lethal...
-        const float ks = p_slope[c] == p_slope[c] ? p_slope[c] : 0.0f, kr = p_rough[c] == p_rough[c] ? p_rough[c] : 0.0f;
-        partial[c] = (1.0f - ks) * (1.0f - kr);
-    }
-    for (int c = 0; c < cols; ++c) {
-        const float kh = p_step[c] == p_step[c] ? p_step[c] : 0.0f;
-        partial[c] = 1.0f - partial[c] * (1.0f - kh);
+    if (l.defer_step_tails) {
+        // kDefinition reads only which cells are known here (any value but NaN): the definition's
+        // P_lethal, or the filter's formed again where it falls back (lethal_definition_rows.cpp).
+        std::fill(partial, partial + cols, 0.0f);
+    } else {
+        for (int c = 0; c < cols; ++c) {  // an unknown term adds nothing to P_lethal...
+            const float ks = p_slope[c] == p_slope[c] ? p_slope[c] : 0.0f, kr = p_rough[c] == p_rough[c] ? p_rough[c] : 0.0f;
+            partial[c] = (1.0f - ks) * (1.0f - kr);
+        }
+        for (int c = 0; c < cols; ++c) {
+            const float kh = p_step[c] == p_step[c] ? p_step[c] : 0.0f;
+            partial[c] = 1.0f - partial[c] * (1.0f - kh);
+        }
     }
     for (int c = 0; c < cols; ++c) {  // ... and its full weight to the safe cost
         const float s = slope[c], r = roughness[c];

@@ -55,7 +55,7 @@ struct DefinitionRow {
     const float* z_filter_step = nullptr;  ///< the filter step's z where its p_step is kNeedsTail
     float* p_slope = nullptr;              ///< in: the filter's (maybe deferred); out: the definition's
     float* p_step = nullptr;               ///< in: the filter's (maybe deferred); out: the definition's
-    float* p_lethal = nullptr;             ///< in: the filter's (known cells); out: the definition's
+    float* p_lethal = nullptr;             ///< in: not NaN where the filter's is known; out: the definition's
 };
 
 /// Floats of scratch definition_row needs per column of the row.
