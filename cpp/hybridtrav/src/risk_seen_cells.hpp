@@ -54,7 +54,8 @@ inline const float* seen_mapped_counts(const RiskClassModel& classes, SeenCellBa
     return batch.mapped.data() + s * kSeenBatch;
 }
 
-/// Asks the memory system for the count layers' cells [start, start + kSeenBatch) ahead of their use.
-void prefetch_seen_cells(const std::vector<const float*>& counts, std::ptrdiff_t start, std::ptrdiff_t cells);
+/// Asks the memory system for the cells [start, start + kSeenBatch) of `layers` (nullptr: none) ahead
+/// of their use: the count layers, and the map's layers that the fusion reads and writes there.
+void prefetch_seen_cells(const std::vector<const float*>& layers, std::ptrdiff_t start, std::ptrdiff_t cells);
 
 }  // namespace hybridtrav::detail
