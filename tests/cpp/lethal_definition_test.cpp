@@ -107,6 +107,42 @@ TEST(LethalDefinition, ANoisyInclineNearTheLimitCombinesSlopeAndStepWithoutRough
     EXPECT_NEAR(map.at(kGeometricLethalProbability, {10, 10}), 1.0 - (1.0 - p_slope) * (1.0 - p_step), 2e-6);
 }
 
+TEST(LethalDefinition, TheStepReadsTheCentreHeightsAsTheCostLayerDoes) {
+    // Across a step's edge the elevations are means over both levels: here they rise 0.1 m (under
+    // h_crit = 0.2 m) where the centre heights rise 0.25 m. sigma 2 cm, bounds -/+ 2 sigma. At column 14
+    // the wheel window (columns 13-15) holds both levels: the cost layer's step is the centre heights'
+    // 0.25 m (docs/lethal.md fix 6), and so is the risk's, with the spread of the elevations' range
+    // under the bounds: u1 - r1 = 4 sigma, sd = 4 sigma / (2 sqrt 2) = 0.028284 m, P = Q((0.2 - 0.25) /
+    // sd) = Q(-1.7678) = 0.96145. The elevations alone: Q(0.1 / sd) = Q(3.5355) = 2.03e-4. The slope's
+    // one-sided differences disagree (0 behind, 0.25 ahead): level, P_slope = 0, P_lethal = P_step.
+    const GeometricUncertaintyConfig config = definition(1.0);
+    const auto rise = [](int, int c) { return c >= 15 ? 0.1f : 0.0f; };
+    GridMap plain = terrain(20, 30, 0.02f, rise, config.geometry);
+    GridMap centred = plain;
+    centred.add_layer("centre_height");
+    for (int r = 0; r < 20; ++r) {
+        for (int c = 0; c < 30; ++c) centred.set("centre_height", {r, c}, c >= 15 ? 0.25f : 0.0f);
+    }
+    GridMap fallback = centred;  // an unknown centre height stands for its elevation
+    for (int r = 0; r < 20; ++r) fallback.set("centre_height", {r, 15}, NAN);
+    for (GridMap* map : {&plain, &centred, &fallback}) {
+        compute_geometric_traversability(*map, config.geometry);
+        compute_geometric_uncertainty(*map, config);
+    }
+    const double sd = 4.0 * 0.02 / (2.0 * std::sqrt(2.0));
+    EXPECT_NEAR(q((0.2 - 0.25) / sd), 0.96145, 1e-5);
+    EXPECT_NEAR(q(0.1 / sd), 2.03e-4, 1e-6);
+    EXPECT_EQ(centred.at("step_height", {10, 14}), 0.25f);  // eq. 5's step
+    EXPECT_NEAR(centred.at(kStepExceedProbability, {10, 14}), q((0.2 - 0.25) / sd), 1e-5);
+    EXPECT_NEAR(centred.at(kGeometricLethalProbability, {10, 14}), q((0.2 - 0.25) / sd), 1e-5);
+    EXPECT_NEAR(centred.at(kStepExceedProbability, {10, 12}), 0.0, 1e-9);  // one level in the window
+    EXPECT_EQ(plain.at("step_height", {10, 14}), 0.1f);
+    EXPECT_NEAR(plain.at(kStepExceedProbability, {10, 14}), q(0.1 / sd), 1e-6);
+    // column 14 with column 15's centre heights unknown: 0, 0 and the elevation 0.1 m
+    EXPECT_NEAR(fallback.at(kStepExceedProbability, {10, 14}), q(0.1 / sd), 1e-6);
+    EXPECT_NEAR(fallback.at(kStepExceedProbability, {10, 16}), q((0.2 - 0.15) / sd), 1e-5);  // 0.1, 0.25, 0.25
+}
+
 TEST(LethalDefinition, KeepsTheFiltersKnownCellsRoughnessAndSafeCost) {
     std::mt19937 rng(3);
     std::normal_distribution<float> noise(0.0f, 0.03f);

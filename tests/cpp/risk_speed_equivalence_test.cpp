@@ -10,6 +10,8 @@
 #include <string>
 
 #include "hybridtrav/gaussian_tail.hpp"
+#include "hybridtrav/sliding_extrema.hpp"
+#include "hybridtrav/step_height.hpp"
 #include "hybridtrav/uncertainty_windows.hpp"
 #include "risk_reference.hpp"
 
@@ -98,19 +100,30 @@ TEST(RiskSpeedEquivalence, WindowSweepEqualsTheSlidingPasses) {
         expect_same_bits(got_var, var_max, "var_max" + tag);
         expect_same_bits(got_upper, step_upper, "step_upper" + tag);
         expect_same_bits(got_raw, step_raw, "step_raw" + tag);
-        // without the second window: the same two values cell by cell, the rest unchanged
+        // without the second window: the same two values cell by cell, the rest unchanged; with
+        // centre heights (a noisy copy of the elevation, some unknown) the wheel step of step_height.hpp
+        LayerMatrix centre = z + LayerMatrix::Random(z.rows(), z.cols()) * 0.05f, fallback(z.rows(), z.cols());
+        for (Eigen::Index i = 0; i < centre.size(); i += 7) centre.data()[i] = NAN;
+        for (Eigen::Index i = 0; i < centre.size(); ++i) fallback.data()[i] = centre_step_height(z.data()[i], centre.data()[i]);
+        LayerMatrix centre_range, wheel_step(z.rows(), z.cols());
+        sliding_range(fallback, halves.first, centre_range);
+        for (Eigen::Index i = 0; i < centre.size(); ++i) wheel_step.data()[i] = wheel_window_step(range.data()[i], centre_range.data()[i]);
         UncertaintyWindowHalves on_demand = halves;
         on_demand.second_on_demand = true;
         LayerMatrix demand_var(z.rows(), z.cols()), demand_wheel_upper(z.rows(), z.cols()), demand_wheel_range(z.rows(), z.cols());
+        LayerMatrix demand_wheel_step(z.rows(), z.cols());
         sweep_uncertainty_windows(v, lo, up, z, on_demand, [&](const UncertaintyWindowRow& row) {
             ASSERT_EQ(row.step_upper, nullptr);
             for (int c = 0; c < static_cast<int>(z.cols()); ++c) {
                 demand_var(row.row, c) = row.var_max[c];
                 demand_wheel_upper(row.row, c) = row.wheel_upper[c];
                 demand_wheel_range(row.row, c) = row.wheel_range[c];
+                demand_wheel_step(row.row, c) = row.wheel_step[c];
                 second_window_at(row, c, got_upper(row.row, c), got_raw(row.row, c));
             }
-        });
+        }, &centre);
+        expect_same_bits(demand_wheel_step, wheel_step, "wheel_step with centre heights" + tag);
+        expect_same_bits(wheel_range, range, "wheel_range" + tag);
         expect_same_bits(demand_var, var_max, "on demand var_max" + tag);
         expect_same_bits(demand_wheel_upper, wheel_upper, "on demand wheel_upper" + tag);
         expect_same_bits(demand_wheel_range, wheel_range, "on demand wheel_range" + tag);

@@ -262,7 +262,11 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
         }
     };
     // (kDefinition reads the filter's second window at a few cells only: formed there, on demand)
-    sweep_uncertainty_windows(variance, lower, upper, elevation, {fit_half, first_half, second_half, definition}, cell_row);
+    // (kDefinition's step is the cost layer's: with the mapper's centre heights where the map has them)
+    const std::string centre_name = GeometricLayers{}.centre_height;
+    const LayerMatrix* centre = definition && map.has_layer(centre_name) ? &map.layer(centre_name) : nullptr;
+    sweep_uncertainty_windows(variance, lower, upper, elevation, {fit_half, first_half, second_half, definition}, cell_row,
+                              centre);
 }
 
 }  // namespace hybridtrav

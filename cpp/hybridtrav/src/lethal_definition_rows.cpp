@@ -149,21 +149,29 @@ HYBRIDTRAV_VECTOR_CLONES void definition_row(const DefinitionLimits l, const Lay
     for (int c = 0; deferred > 0 && c < cols; ++c) {
         if (p_slope[c] == kNeedsTan) p_slope[c] = filter_slope(l, io, old_slope, c);
     }
-    // The wheel window's step (NaN where the cell's own elevation is unknown).
+    // The wheel window's step (NaN where the cell's own elevation is unknown): the cost layer's
+    // (wheel_step: with centre heights the larger of their range and the elevations'), its spread that
+    // of the elevations' range under the bounds (the centre heights have no bounds of their own).
     float* __restrict range = f;
     float* __restrict var = b;
+    float* __restrict mean = vf;
     const float* __restrict wheel_range = io.windows->wheel_range;
+    const float* __restrict wheel_step = io.windows->wheel_step;
     const float* __restrict wheel_upper = io.windows->wheel_upper;
     for (int c = 0; c < cols; ++c) {
         const float zc = z[c], r = wheel_range[c];
         range[c] = zc - zc == 0.0f ? r : kNaN;
     }
     for (int c = 0; c < cols; ++c) {
+        const float zc = z[c], r = wheel_step[c];
+        mean[c] = zc - zc == 0.0f ? r : kNaN;
+    }
+    for (int c = 0; c < cols; ++c) {
         const float spread = wheel_upper[c] - range[c], o = own[c];
         const float from_bounds = spread < 0.0f ? 0.0f : spread * spread * l.step_scale2;
         var[c] = spread - spread == 0.0f ? from_bounds : 2.0f * o;
     }
-    for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(range[c], var[c], l.h_crit, z_step[c]);
+    for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(mean[c], var[c], l.h_crit, z_step[c]);
     // The cells near a limit take the tail: on a realistic map nearly all of them, for both terms,
     // so the whole row is evaluated in a vectorised pass (gaussian_tail_rows.hpp) and selected.
     gaussian_upper_tail_row(z_slope, z_slope, cols);

@@ -78,13 +78,14 @@ void compute_step_height(const LayerMatrix& elevation, const LayerMatrix& centre
     }
     LayerMatrix centre(elevation.rows(), elevation.cols());
     for (Eigen::Index i = 0; i < elevation.size(); ++i) {
-        const float h = elevation.data()[i], z = centre_height.data()[i];
-        centre.data()[i] = std::isfinite(h) && std::isfinite(z) ? z : h;  // unknown cells stay unknown
+        centre.data()[i] = centre_step_height(elevation.data()[i], centre_height.data()[i]);
     }
     LayerMatrix difference, centre_difference;
     sliding_range(elevation, windows.first_half, difference);
     sliding_range(centre, windows.first_half, centre_difference);
-    difference = difference.cwiseMax(centre_difference);
+    for (Eigen::Index i = 0; i < difference.size(); ++i) {
+        difference.data()[i] = wheel_window_step(difference.data()[i], centre_difference.data()[i]);
+    }
     step_from_range(elevation, windows, difference, step);
 }
 

@@ -6,7 +6,9 @@
 // takes their row-wise maxima over the second window (it keeps the first window's rows as they are
 // too: the wheel-window step of the lethal definition). The output of row s is the column maximum of
 // stage B's rows t in [s - second, s + second] and of stage A's variance rows. Unknown values are
-// -inf inside the sweep (ignored by max) and NaN at the output, as in sliding_extrema.cpp.
+// -inf inside the sweep (ignored by max) and NaN at the output, as in sliding_extrema.cpp. With centre
+// heights stage A takes two more fields (their max and -min), stage B their first-window range, and
+// the output the step rule's larger range (step_height.hpp).
 #include "hybridtrav/uncertainty_windows.hpp"
 
 #include <algorithm>
@@ -16,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "hybridtrav/step_height.hpp"
 #include "vector_clones.hpp"
 
 namespace hybridtrav {
@@ -118,6 +121,16 @@ HYBRIDTRAV_VECTOR_CLONES void load(const float* src, int cols, float sign, float
     for (int c = 0; c < cols; ++c) dst[c] = finite_or_lowest(sign * src[c]);
 }
 
+// The centre heights as the step's rule reads them (step_height.hpp), signed as `load`.
+HYBRIDTRAV_VECTOR_CLONES void load_centre(const float* elevation, const float* centre, int cols, float sign, float* dst) {
+    for (int c = 0; c < cols; ++c) dst[c] = finite_or_lowest(sign * centre_step_height(elevation[c], centre[c]));
+}
+
+// into = wheel_window_step(into, other), unknown (-inf) where both are.
+HYBRIDTRAV_VECTOR_CLONES void step_of_ranges(float* __restrict into, const float* __restrict other, int cols) {
+    for (int c = 0; c < cols; ++c) into[c] = wheel_window_step(into[c], other[c]);
+}
+
 HYBRIDTRAV_VECTOR_CLONES void to_nan_if_unknown(float* values, int cols) {
     for (int c = 0; c < cols; ++c) values[c] = values[c] == kLowest ? kNaN : values[c];
 }
@@ -126,12 +139,13 @@ HYBRIDTRAV_VECTOR_CLONES void to_nan_if_unknown(float* values, int cols) {
 
 void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& lower, const LayerMatrix& upper,
                                const LayerMatrix& elevation, const UncertaintyWindowHalves& halves,
-                               const std::function<void(const UncertaintyWindowRow&)>& emit) {
+                               const std::function<void(const UncertaintyWindowRow&)>& emit,
+                               const LayerMatrix* centre_height) {
     if (halves.fit < 0 || halves.first < 0 || halves.second < 0) {
         throw std::invalid_argument("uncertainty window half-widths must be >= 0");
     }
     const int rows = static_cast<int>(elevation.rows()), cols = static_cast<int>(elevation.cols());
-    for (const LayerMatrix* m : {&variance, &lower, &upper}) {
+    for (const LayerMatrix* m : {&variance, &lower, &upper, centre_height ? centre_height : &elevation}) {
         if (m->rows() != rows || m->cols() != cols) {
             throw std::invalid_argument("uncertainty windows: all layers must have the same size");
         }
@@ -142,10 +156,13 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
     const int slots_a = 2 * (hf + h1 + h2) + 2, slots_b = 2 * h2 + 2;
     RowRing up(slots_a, cols), neg_low(slots_a, cols), z_max(slots_a, cols), z_neg(slots_a, cols), var(slots_a, cols);
     RowRing step_up(slots_b, cols), step_z(slots_b, cols), wheel_up(slots_b, cols), wheel_z(slots_b, cols);
+    // the centre heights' first window (only with centre_height: else no slots)
+    const int slots_c = centre_height ? slots_a : 0;
+    RowRing c_max(slots_c, cols), c_neg(slots_c, cols), wheel_c(centre_height ? slots_b : 0, cols);
     PaddedLine line(cols, std::max(hf, h1));
     PaddedLine up_line(cols, h2), z_line(cols, h2);
     std::vector<float> a(static_cast<std::size_t>(cols)), b(a.size()), var_out(a.size()), up_out(a.size()), z_out(a.size()),
-        wheel_up_out(a.size()), wheel_z_out(a.size());
+        wheel_up_out(a.size()), wheel_z_out(a.size()), wheel_step_out(a.size());
     const auto row_of = [cols](const LayerMatrix& m, int r) { return m.data() + static_cast<std::size_t>(r) * cols; };
 
     int next_a = 0, next_b = 0;
@@ -160,6 +177,12 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
             row_max(line.window_start(h1), cols, h1, z_max.row(q));
             load(row_of(elevation, q), cols, -1.0f, line.values());
             row_max(line.window_start(h1), cols, h1, z_neg.row(q));
+            if (centre_height) {
+                load_centre(row_of(elevation, q), row_of(*centre_height, q), cols, 1.0f, line.values());
+                row_max(line.window_start(h1), cols, h1, c_max.row(q));
+                load_centre(row_of(elevation, q), row_of(*centre_height, q), cols, -1.0f, line.values());
+                row_max(line.window_start(h1), cols, h1, c_neg.row(q));
+            }
             load(row_of(variance, q), cols, 1.0f, line.values());
             row_max(line.window_start(hf), cols, hf, var.row(q));
         }
@@ -178,6 +201,12 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
             column_max(z_max, t, h1, rows, cols, a.data());
             column_max(z_neg, t, h1, rows, cols, b.data());
             for (int c = 0; c < cols; ++c) z_values[c] = finite_or_lowest(a[c] + b[c]);  // max z - min z
+            if (centre_height) {
+                column_max(c_max, t, h1, rows, cols, a.data());
+                column_max(c_neg, t, h1, rows, cols, b.data());
+                float* centre_values = wheel_c.row(t);
+                for (int c = 0; c < cols; ++c) centre_values[c] = finite_or_lowest(a[c] + b[c]);
+            }
             if (on_demand) continue;
             std::copy(up_values, up_values + cols, wheel_up.row(t));  // the first window alone
             std::copy(z_values, z_values + cols, wheel_z.row(t));
@@ -191,7 +220,8 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
         stage_a_until(s + hf);
         column_max(var, s, hf, rows, cols, var_out.data());
         to_nan_if_unknown(var_out.data(), cols);
-        UncertaintyWindowRow out{s, var_out.data(), nullptr, nullptr, wheel_up_out.data(), wheel_z_out.data()};
+        UncertaintyWindowRow out{s, var_out.data(), nullptr, nullptr, wheel_up_out.data(), wheel_z_out.data(),
+                                 centre_height ? wheel_step_out.data() : wheel_z_out.data()};
         if (on_demand) {  // the rings hold the rows [s - h2, s + h2] (slots_b = 2 h2 + 2)
             const int first = std::max(0, s - h2), last = std::min(rows - 1, s + h2);
             for (int t = first; t <= last; ++t) {
@@ -213,6 +243,11 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
         }
         std::copy(wheel_up.row(s), wheel_up.row(s) + cols, wheel_up_out.data());
         std::copy(wheel_z.row(s), wheel_z.row(s) + cols, wheel_z_out.data());
+        if (centre_height) {
+            std::copy(wheel_z.row(s), wheel_z.row(s) + cols, wheel_step_out.data());
+            step_of_ranges(wheel_step_out.data(), wheel_c.row(s), cols);
+            to_nan_if_unknown(wheel_step_out.data(), cols);
+        }
         to_nan_if_unknown(wheel_up_out.data(), cols);
         to_nan_if_unknown(wheel_z_out.data(), cols);
         emit(out);

@@ -9,9 +9,11 @@ directly as the model reads (numpy, float64 where it matters), not for speed. do
 filter-window uncertainty (``compute_uncertainty``), in the same Gaussian model as the core:
 
 * ``step_exceed_probability`` = g P(r1 > h_crit), r1 = max - min of the elevation over the wheel window
-  (the first step window, 3 x 3 for the Warthog), its upper bound u1 = max(upper_bound) -
-  min(lower_bound) over the same window, sd = (u1 - r1) / (s sqrt 2) (sqrt(2 v) where the bounds are
-  unknown);
+  (the first step window, 3 x 3 for the Warthog), or, where the map has the mapper's ``centre_height``,
+  the cost layer's step (docs/lethal.md fix 6): the larger of that and the same range of the centre
+  heights (a cell's elevation where its centre height is unknown); its upper bound u1 = max(upper_bound)
+  - min(lower_bound) over the same window, sd = (u1 - e1) / (s sqrt 2) with e1 the elevations' range
+  (the centre heights have no bounds) (sqrt(2 v) where the bounds are unknown);
 * ``slope_exceed_probability`` from the gentler one-sided gradient (gx, gy); each difference of two
   heights has variance (v_cell + v_other) / run^2; |g| is taken as Gaussian with the larger of the two
   axes' spreads; where neither side of an axis is known the core's plane-fit value is kept;
@@ -139,9 +141,14 @@ def lethal_probability(grid: Any, geometry: Any, sigma_factor: float = 2.0,
     z = np.array(grid["elevation"], dtype=np.float32)
     v = np.clip(np.nan_to_num(np.array(grid["variance"], dtype=np.float32), nan=0.0), 0.0, None)
     first = window_half_width(float(geometry.step_first_radius), res)
-    step = wheel_window_range(z, first)
+    elevation_range = wheel_window_range(z, first)
+    step = elevation_range
+    if "centre_height" in grid:  # the cost layer's step: the larger of the two ranges
+        centre = np.array(grid["centre_height"], dtype=np.float32)
+        centre = np.where(np.isfinite(z) & np.isfinite(centre), centre, z)
+        step = np.fmax(elevation_range, wheel_window_range(centre, first))
     spread = (_window(np.array(grid["upper_bound"], dtype=np.float32), first, True)
-              - _window(np.array(grid["lower_bound"], dtype=np.float32), first, False)) - step
+              - _window(np.array(grid["lower_bound"], dtype=np.float32), first, False)) - elevation_range
     sd_step = np.where(np.isfinite(spread), np.clip(spread, 0.0, None) / (sigma_factor * math.sqrt(2.0)),
                        np.sqrt(2.0 * v))
     p_step = step_ground_share * exceed_probability(step, sd_step, float(geometry.critical_step))

@@ -1,6 +1,7 @@
 """The core's risk layers (geometric_uncertainty.hpp LethalEvent::kDefinition, risk_fusion.hpp with slope
 priors and confusion) against the Python reference (risk_reference.py, what the pipeline ran in Python
-until session 4) on a simulated drive: the same cells known, every value within TOLERANCE.
+until session 4) on a simulated drive: the same cells known, every value within TOLERANCE. The drive's
+map has the mapper's centre_height, which both read for the step (docs/lethal.md fix 6).
 
 Why 2e-6 and not bit for bit: the reference's normal tail is Abramowitz & Stegun 7.1.26 (within 1.5e-7
 of erfc) against the core's tabulated one (within 4e-8); it works partly in float64 where the core works
@@ -16,7 +17,7 @@ import pytest
 
 from hybridtrav.config.loading import shipped_config
 from hybridtrav.semantics.risk import RiskFusion
-from risk_reference import reference_pipeline_risk
+from risk_reference import reference_pipeline_risk, wheel_window_range
 from small_risk_drive import small_risk_drive
 
 TOLERANCE = 2e-6
@@ -54,6 +55,10 @@ def test_the_core_equals_the_python_reference_on_a_simulated_drive(drive, with_c
     slope = np.array(grid["slope"])
     assert len(np.unique(np.digitize(slope[known & np.isfinite(slope)], fusion.slope_prior[0]))) >= 3
     assert 0 < np.count_nonzero(core["step_exceed_probability"] > 0.01) < known.sum()
+    # the step is the cost layer's: on this drive the centre heights raise it on some cells
+    z, centre = np.array(grid["elevation"]), np.array(grid["centre_height"])
+    centre = np.where(np.isfinite(z) & np.isfinite(centre), centre, z)
+    assert np.count_nonzero(wheel_window_range(centre, 1) > wheel_window_range(z, 1) + 0.01) > 10
     for name in RISK_LAYERS:
         np.testing.assert_array_equal(np.isnan(core[name]), np.isnan(reference[name]), err_msg=name)
         np.testing.assert_allclose(core[name], reference[name], rtol=0, atol=TOLERANCE, equal_nan=True, err_msg=name)

@@ -88,6 +88,40 @@ def test_a_step_below_the_limit_whose_upper_bound_is_above_it(lethal):
     assert layer(grid, "step_exceed_probability")[4, 1] == pytest.approx(q(0.2 / sd), abs=1e-6)
 
 
+@definition
+def test_the_step_reads_the_centre_heights_as_the_cost_layer_does(lethal):
+    # The elevations across a step's edge are means over both levels: they rise 0.1 m (under h_crit) where
+    # the centre heights rise 0.25 m (docs/lethal.md fix 6). sigma 2 cm. Column 14's wheel window holds
+    # both levels: the cost layer's step is 0.25 m, and so is the risk's; its spread is the elevations'
+    # range under the bounds, u1 - e1 = 4 sigma: sd = 0.08 / (2 sqrt 2) = 0.028284 m.
+    elevation = np.zeros((20, 30))
+    elevation[:, 15:] = 0.1
+    centre = np.where(np.arange(30) >= 15, 0.25, 0.0) * np.ones((20, 1))
+    grids = {}
+    unknown_15 = np.where(np.arange(30) == 15, np.nan, centre)
+    for name, values in (("plain", None), ("centred", centre), ("fallback", unknown_15)):
+        grid = map_of(elevation, 0.02)
+        if values is not None:
+            grid.add_layer("centre_height")
+            grid["centre_height"] = values.astype(np.float32)
+            GeometricTraversability(GEOMETRY).compute(grid)  # eq. 5's step reads the centre heights
+        grids[name] = lethal(grid, 1.0)
+    sd = 4 * 0.02 / (2 * math.sqrt(2))
+    assert q((0.2 - 0.25) / sd) == pytest.approx(0.96145, abs=1e-5)
+    assert layer(grids["centred"], "step_height")[10, 14] == pytest.approx(0.25, abs=1e-7)
+    p_step = layer(grids["centred"], "step_exceed_probability")
+    assert p_step[10, 14] == pytest.approx(q((0.2 - 0.25) / sd), abs=1e-5)
+    p_lethal = layer(grids["centred"], GEOMETRIC_LETHAL_PROBABILITY)
+    assert p_lethal[10, 14] == pytest.approx(p_step[10, 14], abs=1e-6)  # level: P_slope = 0
+    assert p_step[10, 12] == pytest.approx(0.0, abs=1e-9)  # one level in the window
+    plain = layer(grids["plain"], "step_exceed_probability")
+    assert plain[10, 14] == pytest.approx(q(0.1 / sd), abs=1e-6)  # 2.0e-4
+    # an unknown centre height stands for its elevation: column 14 sees 0, 0, 0.1; column 16 0.1, 0.25, 0.25
+    fallback = layer(grids["fallback"], "step_exceed_probability")
+    assert fallback[10, 14] == pytest.approx(q(0.1 / sd), abs=1e-6)
+    assert fallback[10, 16] == pytest.approx(q((0.2 - 0.15) / sd), abs=1e-5)
+
+
 @pytest.mark.parametrize("degrees, expected", [(40.0, 1.0), (20.0, 0.0)])
 @definition
 def test_an_incline_past_the_limit_is_lethal_by_slope(lethal, degrees, expected):

@@ -16,9 +16,28 @@
 // cells they hold (the centre at least), clipped at the map edge. Both windows cost O(1) per cell
 // (van Herk / Gil-Werman range, a summed-area count).
 
+#include <algorithm>
+
 #include "hybridtrav/grid_map.hpp"
 
 namespace hybridtrav {
+
+// The wheel window's step with centre heights, one cell at a time: the rule of the overload below
+// taking centre_height, shared with the risk layers' lethal definition (geometric_uncertainty.hpp),
+// so that eq. 5's step and the risk's are the same step. (x - x == 0 is x's finiteness: it vectorises.)
+
+/// The height a cell stands for in the centre heights' range: its centre height where both that and
+/// its elevation are finite, else its elevation (so an unknown elevation stays unknown).
+inline float centre_step_height(float elevation, float centre_height) {
+    const bool both = (elevation - elevation == 0.0f) & (centre_height - centre_height == 0.0f);
+    return both ? centre_height : elevation;
+}
+
+/// The first-window step dh of a cell from its window's range of elevations and of centre heights
+/// (centre_step_height): the larger of the two.
+inline float wheel_window_step(float elevation_range, float centre_range) {
+    return std::max(elevation_range, centre_range);
+}
 
 struct StepWindows {
     int first_half = 1;          ///< h1, cells

@@ -8,7 +8,10 @@
 //   step_raw   = sliding_max(sliding_range(elevation, first_half), second_half)
 //   wheel_upper = sliding_max(upper, first_half) - sliding_min(lower, first_half)
 //   wheel_range = sliding_range(elevation, first_half)
-// (the last two are the first window alone: the step of docs/lethal.md's wheel window)
+//   wheel_step  = wheel_range, or with centre heights c (the mapper's centre_height) per cell
+//                 wheel_window_step(wheel_range, sliding_range(centre_step_height(elevation, c), first_half))
+// (the last three are the first window alone: the step of docs/lethal.md's wheel window; wheel_step
+// is the one the cost layer's step takes, step_height.hpp, with the same per-cell rule)
 // With `second_on_demand` the sweep skips the second window (step_upper and step_raw are then null)
 // and `second_window_at` gives the same two values for the cells a caller asks for: the lethal
 // definition's mode reads the filter's step only where it may decide (geometric_uncertainty.cpp), a
@@ -44,6 +47,7 @@ struct UncertaintyWindowRow {
     const float* step_raw = nullptr;
     const float* wheel_upper = nullptr;
     const float* wheel_range = nullptr;
+    const float* wheel_step = nullptr;
     // With second_on_demand, for second_window_at: the first window's two step fields (-inf where
     // unknown) of the rows [row - second, row + second] clipped to the grid, `window_rows` of them.
     const float* const* first_upper_rows = nullptr;
@@ -58,10 +62,11 @@ struct UncertaintyWindowRow {
 void second_window_at(const UncertaintyWindowRow& row, int c, float& step_upper, float& step_raw);
 
 /// Runs the sweep over matrices of equal size (storage order, as sliding_extrema.hpp) and calls
-/// `emit` once per row, in order 0, 1, ... Throws std::invalid_argument for a half-width < 0 or
-/// matrices of different sizes.
+/// `emit` once per row, in order 0, 1, ... `centre_height` (optional) gives wheel_step its centre
+/// heights. Throws std::invalid_argument for a half-width < 0 or matrices of different sizes.
 void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& lower, const LayerMatrix& upper,
                                const LayerMatrix& elevation, const UncertaintyWindowHalves& halves,
-                               const std::function<void(const UncertaintyWindowRow&)>& emit);
+                               const std::function<void(const UncertaintyWindowRow&)>& emit,
+                               const LayerMatrix* centre_height = nullptr);
 
 }  // namespace hybridtrav
