@@ -2,10 +2,11 @@
 counts, and the segmenter's probability output against the mask-only path.
 
 Single thread for the C++ figures (they run in one thread; the GIL is released). The map: 0.1 m
-cells, rolling terrain with 2 cm noise, variance 1e-4..4e-3 m^2, bounds -/+ 2 sigma, class counts of
-18 classes on a 13,000-cell camera wedge. The headline figure is measured as the pipeline pays it:
-every frame's map is a fresh snapshot, so the ten risk layers are created anew each time (here: they
-are removed before each repetition, untimed). C++ figures are the minimum over the repetitions of the
+cells, rolling terrain with 2 cm noise, variance 1e-4..4e-3 m^2, bounds -/+ 2 sigma, the mapper's
+centre heights (1 cm from the surface), class counts of 18 classes on a 13,000-cell camera wedge.
+The headline figure is measured as the pipeline pays it: every frame's map is a fresh snapshot, so
+the ten risk layers are created anew each time (here: they are removed before each repetition,
+untimed). C++ figures are the minimum over the repetitions of the
 process CPU time (single thread; the shared machine's load inflates wall clock, given in the notes);
 the segmenter pair is wall clock, round-robin (mask, probabilities, mask, ...) in one process so both
 see the same load, with the median of the paired ratios beside min/min. Run: python benchmarks/run.py --only risk
@@ -39,8 +40,12 @@ def _risk_map():
     elevation = (0.3 * np.sin(x / 3.0) * np.cos(y / 4.0) + rng.normal(0, 0.02, x.shape)).astype(np.float32)
     variance = rng.uniform(1e-4, 4e-3, x.shape).astype(np.float32)
     sigma = np.sqrt(variance)
+    # the mapper's centre heights (its point nearest each cell's centre: the surface within a centimetre),
+    # which eq. 5's step and the risk layers' read (docs/lethal.md fix 6); drawn apart so that the rest
+    # of the map is the one of earlier runs
+    centre = (elevation + np.random.default_rng(1).normal(0, 0.01, x.shape)).astype(np.float32)
     for name, value in (("elevation", elevation), ("variance", variance), ("lower_bound", elevation - 2 * sigma),
-                        ("upper_bound", elevation + 2 * sigma)):
+                        ("upper_bound", elevation + 2 * sigma), ("centre_height", centre)):
         grid.add_layer(name)
         grid[name] = value
     geometry = GeometricTraversability("warthog")
@@ -141,7 +146,8 @@ def run(ctx) -> list[dict]:
         {"figure": "risk layers, 400 x 400 at 0.1 m: geometric uncertainty + risk fusion as the pipeline runs them",
          "value": fresh[0], "unit": "ms", "target": "<= 5 ms",
          "note": f"median {fresh[1]:.2f} ms, single thread, shipped settings (RiskFusion.compute: the lethal "
-                 f"definition's uncertainty, the slope prior, the demo model's confusion, all in the C++ core; "
+                 f"definition's uncertainty with the centre heights' step, the slope prior, the demo model's "
+                 f"confusion, all in the C++ core; "
                  f"{_vector_path()}), on a "
                  f"map without the risk layers (as every frame's snapshot); {wedge} cells with counts; wall clock min "
                  f"{fresh_wall:.2f} ms; into existing layers, alternating with it, {both[0]:.2f} ms (median {both[1]:.2f})"},
