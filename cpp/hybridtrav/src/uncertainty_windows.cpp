@@ -121,9 +121,23 @@ HYBRIDTRAV_VECTOR_CLONES void load(const float* src, int cols, float sign, float
     for (int c = 0; c < cols; ++c) dst[c] = finite_or_lowest(sign * src[c]);
 }
 
-// The centre heights as the step's rule reads them (step_height.hpp), signed as `load`.
-HYBRIDTRAV_VECTOR_CLONES void load_centre(const float* elevation, const float* centre, int cols, float sign, float* dst) {
-    for (int c = 0; c < cols; ++c) dst[c] = finite_or_lowest(sign * centre_step_height(elevation[c], centre[c]));
+// `load` with sign 1 into `pos` and -1 into `neg` in one pass (the same values: -x is exact).
+HYBRIDTRAV_VECTOR_CLONES void load_both(const float* __restrict src, int cols, float* __restrict pos, float* __restrict neg) {
+    for (int c = 0; c < cols; ++c) {
+        const float x = src[c];
+        pos[c] = finite_or_lowest(x);
+        neg[c] = finite_or_lowest(-x);
+    }
+}
+
+// load_both of the centre heights as the step's rule reads them (step_height.hpp).
+HYBRIDTRAV_VECTOR_CLONES void load_centre(const float* __restrict elevation, const float* __restrict centre, int cols,
+                                          float* __restrict pos, float* __restrict neg) {
+    for (int c = 0; c < cols; ++c) {
+        const float x = centre_step_height(elevation[c], centre[c]);
+        pos[c] = finite_or_lowest(x);
+        neg[c] = finite_or_lowest(-x);
+    }
 }
 
 // into = wheel_window_step(into, other), unknown (-inf) where both are.
@@ -159,7 +173,7 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
     // the centre heights' first window (only with centre_height: else no slots)
     const int slots_c = centre_height ? slots_a : 0;
     RowRing c_max(slots_c, cols), c_neg(slots_c, cols), wheel_c(centre_height ? slots_b : 0, cols);
-    PaddedLine line(cols, std::max(hf, h1));
+    PaddedLine line(cols, std::max(hf, h1)), neg_line(cols, h1);
     PaddedLine up_line(cols, h2), z_line(cols, h2);
     std::vector<float> a(static_cast<std::size_t>(cols)), b(a.size()), var_out(a.size()), up_out(a.size()), z_out(a.size()),
         wheel_up_out(a.size()), wheel_z_out(a.size()), wheel_step_out(a.size());
@@ -173,15 +187,13 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
             row_max(line.window_start(h1), cols, h1, up.row(q));
             load(row_of(lower, q), cols, -1.0f, line.values());  // max of -lower = -(min of lower)
             row_max(line.window_start(h1), cols, h1, neg_low.row(q));
-            load(row_of(elevation, q), cols, 1.0f, line.values());
+            load_both(row_of(elevation, q), cols, line.values(), neg_line.values());
             row_max(line.window_start(h1), cols, h1, z_max.row(q));
-            load(row_of(elevation, q), cols, -1.0f, line.values());
-            row_max(line.window_start(h1), cols, h1, z_neg.row(q));
+            row_max(neg_line.window_start(h1), cols, h1, z_neg.row(q));
             if (centre_height) {
-                load_centre(row_of(elevation, q), row_of(*centre_height, q), cols, 1.0f, line.values());
+                load_centre(row_of(elevation, q), row_of(*centre_height, q), cols, line.values(), neg_line.values());
                 row_max(line.window_start(h1), cols, h1, c_max.row(q));
-                load_centre(row_of(elevation, q), row_of(*centre_height, q), cols, -1.0f, line.values());
-                row_max(line.window_start(h1), cols, h1, c_neg.row(q));
+                row_max(neg_line.window_start(h1), cols, h1, c_neg.row(q));
             }
             load(row_of(variance, q), cols, 1.0f, line.values());
             row_max(line.window_start(hf), cols, hf, var.row(q));
