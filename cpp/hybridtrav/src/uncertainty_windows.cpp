@@ -121,6 +121,10 @@ HYBRIDTRAV_VECTOR_CLONES void load(const float* src, int cols, float sign, float
     for (int c = 0; c < cols; ++c) dst[c] = finite_or_lowest(sign * src[c]);
 }
 
+HYBRIDTRAV_VECTOR_CLONES void copy_row(const float* __restrict src, int cols, float* __restrict dst) {
+    for (int c = 0; c < cols; ++c) dst[c] = src[c];
+}
+
 // `load` with sign 1 into `pos` and -1 into `neg` in one pass (the same values: -x is exact).
 HYBRIDTRAV_VECTOR_CLONES void load_both(const float* __restrict src, int cols, float* __restrict pos, float* __restrict neg) {
     for (int c = 0; c < cols; ++c) {
@@ -170,9 +174,9 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
     const int slots_a = 2 * (hf + h1 + h2) + 2, slots_b = 2 * h2 + 2;
     RowRing up(slots_a, cols), neg_low(slots_a, cols), z_max(slots_a, cols), z_neg(slots_a, cols), var(slots_a, cols);
     RowRing step_up(slots_b, cols), step_z(slots_b, cols), wheel_up(slots_b, cols), wheel_z(slots_b, cols);
-    // the centre heights' first window (only with centre_height: else no slots)
-    const int slots_c = centre_height ? slots_a : 0;
-    RowRing c_max(slots_c, cols), c_neg(slots_c, cols), wheel_c(centre_height ? slots_b : 0, cols);
+    // the centre heights' first window (only with centre_height: else one unused slot)
+    const int slots_c = centre_height ? slots_a : 1;
+    RowRing c_max(slots_c, cols), c_neg(slots_c, cols), wheel_c(centre_height ? slots_b : 1, cols);
     PaddedLine line(cols, std::max(hf, h1)), neg_line(cols, h1);
     PaddedLine up_line(cols, h2), z_line(cols, h2);
     std::vector<float> a(static_cast<std::size_t>(cols)), b(a.size()), var_out(a.size()), up_out(a.size()), z_out(a.size()),
@@ -253,10 +257,12 @@ void sweep_uncertainty_windows(const LayerMatrix& variance, const LayerMatrix& l
             out.step_upper = up_out.data();
             out.step_raw = z_out.data();
         }
-        std::copy(wheel_up.row(s), wheel_up.row(s) + cols, wheel_up_out.data());
-        std::copy(wheel_z.row(s), wheel_z.row(s) + cols, wheel_z_out.data());
+        // (loops, not std::copy: without the clones GCC 12 inlines the copies and then warns of a
+        // negative size it cannot rule out, -Wstringop-overflow, an error under -Werror)
+        copy_row(wheel_up.row(s), cols, wheel_up_out.data());
+        copy_row(wheel_z.row(s), cols, wheel_z_out.data());
         if (centre_height) {
-            std::copy(wheel_z.row(s), wheel_z.row(s) + cols, wheel_step_out.data());
+            copy_row(wheel_z.row(s), cols, wheel_step_out.data());
             step_of_ranges(wheel_step_out.data(), wheel_c.row(s), cols);
             to_nan_if_unknown(wheel_step_out.data(), cols);
         }
