@@ -249,6 +249,7 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
     const std::size_t per_column = 3 + (definition ? detail::kDefinitionScratchPerColumn : 0);
     std::vector<float> scratch(per_column * static_cast<std::size_t>(cols));
     std::vector<int> work(3 * static_cast<std::size_t>(cols));
+    std::vector<float> gradient_rows(definition ? 2 * static_cast<std::size_t>(fit_half + 1) * cols : 0);
     const auto cell_row = [&](const UncertaintyWindowRow& windows) {
         const Eigen::Index offset = static_cast<Eigen::Index>(windows.row) * cols;
         const float *s = slope.data() + offset, *r = roughness.data() + offset, *h = step.data() + offset;
@@ -257,7 +258,8 @@ void compute_geometric_uncertainty(GridMap& map, const GeometricUncertaintyConfi
         combine_row(limits, cols, s, r, h, ps, pr, ph, p_lethal.data() + offset, safe.data() + offset, scratch.data());
         if (definition) {  // after combine_row: the safe cost and which cells are known stay the filter's
             // (exceedance_row left the filter step's z in scratch[2 cols, 3 cols); combine_row used less)
-            const detail::DefinitionRow io{windows.row, &windows, s, pr, scratch.data() + 2 * cols, ps, ph, p_lethal.data() + offset};
+            const detail::DefinitionRow io{windows.row, &windows, s, pr, scratch.data() + 2 * cols, ps, ph,
+                                           p_lethal.data() + offset, gradient_rows.data()};
             detail::definition_row(definition_limits, elevation, variance, io, scratch.data() + 3 * cols);
         }
     };

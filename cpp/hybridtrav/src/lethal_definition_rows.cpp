@@ -98,33 +98,37 @@ HYBRIDTRAV_VECTOR_CLONES void definition_row(const DefinitionLimits l, const Lay
     std::fill(vf + inner, vf + cols, kNaN);
     std::fill(b, b + edge, kNaN);
     std::fill(vb, vb + edge, kNaN);
-    for (int c = h; c < cols; ++c) {
-        b[c] = (z[c] - z[c - h]) / run;
-        vb[c] = (own[c] + own[c - h]) / run2;
+    // The backward difference of column c is the forward one of column c - h: the same operands (and
+    // v_a + v_b = v_b + v_a exactly), so copied rather than divided again.
+    if (cols > h) {
+        std::copy(f, f + (cols - h), b + h);
+        std::copy(vf, vf + (cols - h), vb + h);
     }
     gentler(cols, f, b, vf, vb, gx, vx);
-    // y (across the rows): the rows h above and below, when they exist.
+    // y (across the rows): the rows h above and below, when they exist. The difference to the row
+    // below is kept in a ring of h + 1 rows: h rows on, it is that row's difference to the row above.
+    float* __restrict down_f = io.gradient_rows + static_cast<std::ptrdiff_t>(row % (h + 1)) * 2 * cols;
+    float* __restrict down_v = down_f + cols;
     if (row + h < rows) {
         const float *__restrict down = row_of(elevation, row + h), *__restrict v_down = row_of(variance, row + h);
         for (int c = 0; c < cols; ++c) {
-            f[c] = (down[c] - z[c]) / run;
-            vf[c] = (own[c] + clean_variance(v_down[c])) / run2;
+            down_f[c] = (down[c] - z[c]) / run;
+            down_v[c] = (own[c] + clean_variance(v_down[c])) / run2;
         }
     } else {
-        std::fill(f, f + cols, kNaN);
-        std::fill(vf, vf + cols, kNaN);
+        std::fill(down_f, down_f + cols, kNaN);
+        std::fill(down_v, down_v + cols, kNaN);
     }
+    const float* up_f = b;
+    const float* up_v = vb;
     if (row - h >= 0) {
-        const float *__restrict up = row_of(elevation, row - h), *__restrict v_up = row_of(variance, row - h);
-        for (int c = 0; c < cols; ++c) {
-            b[c] = (z[c] - up[c]) / run;
-            vb[c] = (own[c] + clean_variance(v_up[c])) / run2;
-        }
+        up_f = io.gradient_rows + static_cast<std::ptrdiff_t>((row - h) % (h + 1)) * 2 * cols;
+        up_v = up_f + cols;
     } else {
         std::fill(b, b + cols, kNaN);
         std::fill(vb, vb + cols, kNaN);
     }
-    gentler(cols, f, b, vf, vb, gy, vy);
+    gentler(cols, down_f, up_f, down_v, up_v, gy, vy);
 
     // |g| against tan(s_crit), with the larger axis variance (an axis with none known counts as -1:
     // the other's); where the gradient is unknown the filter's plane-fit value stays.

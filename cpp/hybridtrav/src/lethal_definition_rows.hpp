@@ -56,6 +56,8 @@ struct DefinitionRow {
     float* p_slope = nullptr;              ///< in: the filter's (maybe deferred); out: the definition's
     float* p_step = nullptr;               ///< in: the filter's (maybe deferred); out: the definition's
     float* p_lethal = nullptr;             ///< in: not NaN where the filter's is known; out: the definition's
+    /// (half + 1) x 2 cols floats kept from row to row: the rows must come in order 0, 1, ... (the sweep's)
+    float* gradient_rows = nullptr;
 };
 
 /// Floats of scratch definition_row needs per column of the row.
