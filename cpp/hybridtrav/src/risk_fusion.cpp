@@ -170,10 +170,6 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
         const bool confused = classes.has_confusion();
         detail::SeenCellBatch batch(k_count, confused ? classes.safe_order().size() : 0);
         float sums[detail::kMappedProperties] = {};
-        // What a batch reads and writes, prefetched a batch ahead: the seen cells lie in short runs
-        // far apart, each a new start for the hardware prefetcher.
-        std::vector<const float*> batch_layers = counts;
-        batch_layers.insert(batch_layers.end(), {elevation, p_geo, safe, slope, traversable, expected, risk, sem_mean, sem_std});
         const auto next_seen = [&](std::ptrdiff_t from) {
             while (from < cells && !(seen_total[from] > 0.0f)) ++from;
             return from;
@@ -182,8 +178,6 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
             std::ptrdiff_t end = i + 1;
             while (end < cells && end - i < detail::kSeenBatch && seen_total[end] > 0.0f) ++end;
             detail::load_seen_cells(classes, counts, i, end - i, confused, batch);
-            const std::ptrdiff_t next = next_seen(end);
-            if (next < cells) detail::prefetch_seen_cells(batch_layers, next, cells);  // read while this batch is priced
             for (std::ptrdiff_t c = 0; c < end - i; ++c) {
                 if (confused) {  // (the sums and mapped counts stand for the counts)
                     for (std::size_t m = 0; m < detail::kConfusionSums; ++m) sums[m] = batch.sums[m][c];
@@ -193,7 +187,7 @@ void compute_risk(GridMap& map, const GridMap& evidence, const RiskFusionConfig&
                 for (std::size_t k = 0; k < k_count; ++k) p[k] = batch.counts[k * detail::kSeenBatch + static_cast<std::size_t>(c)];
                 price(i + c, p.data(), batch.total[c], nullptr, nullptr, 0);
             }
-            i = next;
+            i = next_seen(end);
         }
         return;
     }

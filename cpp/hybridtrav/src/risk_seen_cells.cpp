@@ -51,14 +51,4 @@ HYBRIDTRAV_VECTOR_CLONES void form_seen_mapped_counts(const RiskClassModel& clas
     }
 }
 
-void prefetch_seen_cells(const std::vector<const float*>& layers, std::ptrdiff_t start, std::ptrdiff_t cells) {
-    constexpr std::ptrdiff_t kFloatsPerLine = 16;  // 64-byte cache lines
-    const std::ptrdiff_t end = std::min(start + kSeenBatch, cells);
-    for (const float* layer : layers) {
-        if (layer == nullptr) continue;
-        for (std::ptrdiff_t c = start; c < end; c += kFloatsPerLine) __builtin_prefetch(layer + c);
-        __builtin_prefetch(layer + end - 1);  // (a run that is not line-aligned ends in one more line)
-    }
-}
-
 }  // namespace hybridtrav::detail

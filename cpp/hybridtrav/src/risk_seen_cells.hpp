@@ -12,8 +12,7 @@
 // What is formed only when it is read: the mapped count of a non-lethal class (the CVaR's tail walks
 // the classes from the most expensive and stops when its mass is full, mostly after a few) is formed
 // for the batch when a cell of it first reads that class; the non-lethal sums only when the class
-// model reads them. And the count layers (K runs far apart in memory, most of the batch's time
-// waiting on them) are prefetched a batch ahead.
+// model reads them. (Prefetching the next batch's count layers was tried: no measurable change.)
 
 #include <cstddef>
 #include <vector>
@@ -53,9 +52,5 @@ inline const float* seen_mapped_counts(const RiskClassModel& classes, SeenCellBa
     if (s >= batch.mapped_ready) form_seen_mapped_counts(classes, batch, s);
     return batch.mapped.data() + s * kSeenBatch;
 }
-
-/// Asks the memory system for the cells [start, start + kSeenBatch) of `layers` (nullptr: none) ahead
-/// of their use: the count layers, and the map's layers that the fusion reads and writes there.
-void prefetch_seen_cells(const std::vector<const float*>& layers, std::ptrdiff_t start, std::ptrdiff_t cells);
 
 }  // namespace hybridtrav::detail
