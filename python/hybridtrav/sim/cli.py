@@ -44,6 +44,16 @@ def sim_command(
     randomize_appearance: Annotated[
         bool, typer.Option("--randomize-appearance", help="Same as --appearance randomized.")
     ] = False,
+    extra_hazards: Annotated[
+        int,
+        typer.Option(
+            "--extra-hazards",
+            min=0,
+            max=40,
+            help="Add N logs, N/3 people, N/4 ponds and N/4 rubble patches beside the drive "
+            "(training data for the rare hazard classes; 0 = the default world).",
+        ),
+    ] = 0,
 ) -> None:
     """Simulate a drive through a procedural off-road world and write it in the RELLIS-3D layout."""
     from rich.progress import Progress
@@ -69,6 +79,7 @@ def sim_command(
         velodyne=velodyne,
         workers=workers,
         appearance=appearance,
+        extra_hazards=extra_hazards,
     )
     try:
         with Progress(transient=True) as bar:

@@ -41,6 +41,7 @@ class SimConfig:
     velodyne: bool = False
     workers: int = 2
     appearance: str = "default"  # default | randomized | shift (sim/randomize.py)
+    extra_hazards: int = 0  # logs, people, ponds, rubble beside the drive (sim/hazards.py)
 
 
 # Read by the frame workers; set before they fork so the world is shared copy-on-write.
@@ -76,7 +77,9 @@ def simulate_sequence(
     style = style_for(config.appearance, config.seed)  # ValueError for an unknown preset, early
     t_start = time.perf_counter()
     if world is None:
-        world = generate_world(config.seed, config.size, config.resolution)
+        world = generate_world(
+            config.seed, config.size, config.resolution, extra_hazards=config.extra_hazards
+        )
     t_world = time.perf_counter() - t_start
     if config.workers < 1:
         raise ValueError(f"workers must be >= 1, got {config.workers}")
@@ -131,10 +134,10 @@ def simulate_sequence(
     eul = np.array([euler_from_rotation(p[:3, :3]) for p in odom])
     meta = {
         "generator": "hybridtrav.sim",
-        "config": {  # output is worker-free; the default look is left out (files as before it)
+        "config": {  # output is worker-free; defaults added later are left out (files as before them)
             k: v
             for k, v in asdict(config).items()
-            if k != "workers" and not (k == "appearance" and v == "default")
+            if k != "workers" and (k, v) not in (("appearance", "default"), ("extra_hazards", 0))
         },
         "frames": config.frames,
         "lidar": {
