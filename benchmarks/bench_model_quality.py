@@ -7,6 +7,9 @@ training worlds, looks and the validation worlds are listed in docs/segmentation
   20-39, the test split of the first demo model, so the figures stay comparable), world 402 in a
   randomised look, world 403 in the fixed "shift" look (docs/sim.md) and world 405 in the default
   look with frames 4 m apart (further along the path: water, rubble, ledges);
+- three held-out hazard-rich drives (``sim --extra-hazards 20``: logs, people, ponds and rubble
+  beside the drive, docs/sim.md), worlds 601 / 602 / 603 in the randomised, default and shift
+  looks: the default worlds hold too few log and water pixels to score those classes;
 - the real RELLIS-3D frame (one frame: reported, never tuned to).
 
 Per set: the 18-class mIoU (void ignored, classes absent from the set not averaged), the README's
@@ -42,6 +45,12 @@ HELD_OUT = (
                                  "appearance": "shift"}, slice(None)),
     ("world 405, default look, 4 m apart", {"seed": 405, "frames": 25, "speed": 40.0},
      slice(None)),
+    ("world 601, randomised look, extra hazards", {"seed": 601, "frames": 20, "speed": 10.0,
+     "appearance": "randomized", "extra_hazards": 20}, slice(None)),
+    ("world 602, default look, extra hazards", {"seed": 602, "frames": 20, "speed": 10.0,
+     "extra_hazards": 20}, slice(None)),
+    ("world 603, shifted look, extra hazards", {"seed": 603, "frames": 20, "speed": 10.0,
+     "appearance": "shift", "extra_hazards": 20}, slice(None)),
 )  # fmt: skip
 
 

@@ -52,6 +52,13 @@ def _interleaved(entries: list[dict], rounds: int, warmup: int = 2) -> None:
             e["times"].append(time.perf_counter() - start)
 
 
+def paired_ratio(a: list[float], b: list[float]) -> float:
+    """Median over rounds of a[r] / b[r]: two variants timed back to back in each round."""
+    if len(a) != len(b) or not a:
+        raise ValueError(f"paired timings need equal, non-empty lists, got {len(a)} and {len(b)}")
+    return float(statistics.median(x / y for x, y in zip(a, b)))
+
+
 def _camera_image() -> np.ndarray:
     from PIL import Image
 
@@ -122,10 +129,15 @@ def _variant_rows(path: Path, size, frames, real, rounds, cpu) -> list[dict]:
     others = {k: v for k, v in medians.items() if k != chosen}
     if chosen in medians and others:
         best = min(others, key=others.__getitem__)
+        times = {e["key"]: e["times"] for e in entries}
         rows.append({"figure": f"{tag} autotuned choice / best other variant",
-                     "value": medians[chosen] / others[best], "unit": "ratio", "target": "<= 1.05",
-                     "note": f"chosen at load {chosen} {medians[chosen]:.4f} s, best other {best} "
-                             f"{others[best]:.4f} s, same interleaved run; {cpu}"})  # fmt: skip
+                     "value": paired_ratio(times[chosen], times[best]), "unit": "ratio",
+                     "target": "<= 1.05",
+                     "note": f"median of {rounds} paired per-round ratios (both timed in the same "
+                             f"round: a burst of load from other processes hits both); chosen at "
+                             f"load {chosen} {medians[chosen]:.4f} s, best other {best} "
+                             f"{others[best]:.4f} s (ratio of medians "
+                             f"{medians[chosen] / others[best]:.3f}); {cpu}"})  # fmt: skip
     if "int8" in built:
         plain = built["plain"]
         for label, check in (("held-out synthetic frames (world 7)", frames[1::2]),

@@ -5,9 +5,10 @@ layouts) and bfloat16 win on CPUs with AVX512-BF16/AMX, but on an AVX2-only CPU 
 optimisation made ERFNet a third slower than the module as loaded. So nothing is assumed: every
 candidate that builds here is run on a dummy image of the real input size, at each thread count,
 round-robin (one call of each per round, so that a burst of load from other processes hits all
-alike), and the one with the lowest median wins. The plain module as loaded (fp32) is the
-baseline and is kept unless another variant beats it by more than ``noise`` (5 %): a variant
-that is not clearly faster is not worth its risk.
+alike), and each is compared with the baseline by the median of its per-round time ratios (a
+burst hits both calls of a round; medians taken apart would let it decide); the lowest wins. The
+plain module as loaded (fp32) is the baseline and is kept unless another variant beats it by more
+than ``noise`` (5 %): a variant that is not clearly faster is not worth its risk.
 
 The candidates themselves and the per-device choice are in :mod:`hybridtrav.segmentation.variants`.
 
@@ -140,15 +141,23 @@ def autotune(
     medians = {key: statistics.median(times[key]) for key in active}
     report.medians = {f"{name}@{n}": t for (name, n), t in medians.items()}
     report.pruned += sorted(f"{name}@{n}" for name, n in set(built) - set(active))
-    best = min(medians, key=medians.__getitem__)
     base_best = min((k for k in medians if k[0] == baseline), key=medians.__getitem__)
-    if medians[base_best] <= medians[best] * (1.0 + noise):
+    relative = {key: _paired_ratio(times[key], times[base_best]) for key in active}
+    best = min(relative, key=relative.__getitem__)
+    if relative[best] * (1.0 + noise) >= 1.0:
         best = base_best
     report.chosen, report.threads = best
     report.precision = next(c.precision for c in candidates if c.name == best[0])
     torch.set_num_threads(best[1])
     log.info("segmenter inference: %s", report.summary())
     return built[best], report
+
+
+def _paired_ratio(a: list[float], b: list[float]) -> float:
+    """Median over rounds of a[r] / b[r]. Both were timed in the same round, so a burst of load
+    from other processes that spans a round cancels; medians taken apart do not cancel it (a burst
+    that starts mid-round makes whichever variant runs after it look slower)."""
+    return statistics.median(x / y for x, y in zip(a, b))
 
 
 def _prune(

@@ -68,6 +68,26 @@ def test_plain_is_kept_when_the_other_is_within_noise():
     assert report.chosen == "frozen"
 
 
+def test_a_load_burst_that_starts_mid_round_does_not_decide():
+    """Frozen is 7 % faster than plain in every round, but the machine gets 3x slower from the
+    10th call on (2 + 2 warm-up calls, then plain, frozen per round: the burst starts with frozen's
+    3rd round). Medians apart: plain 10 ms, frozen 27.9 ms (plain would stay); paired per-round
+    ratios: 0.93 in every round, so frozen is taken."""
+    clock = FakeClock()
+    calls = []
+
+    def cost(base):
+        def at(_threads):
+            calls.append(base)
+            return base * (3.0 if len(calls) >= 10 else 1.0)
+
+        return at
+
+    _, report = _tune(clock, {"plain": cost(0.010), "frozen": cost(0.0093)})
+    assert report.medians == pytest.approx({"plain@1": 0.010, "frozen@1": 0.0279})
+    assert report.chosen == "frozen"
+
+
 def test_thread_count_is_tuned_and_hopeless_counts_are_not_timed():
     clock = FakeClock()
     # Two threads help the baseline (6 vs 10 ms); with 4 threads it is 40 ms (> 3x of 6): dropped.
