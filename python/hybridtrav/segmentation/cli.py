@@ -48,6 +48,11 @@ def train_command(
     init_model: Optional[Path] = typer.Option(
         None, help="Exported model to fine-tune, e.g. the shipped one (ERFNet: --stage decoder)."
     ),
+    class_weight_c: Optional[float] = typer.Option(
+        None,
+        help="c of the class weights 1/ln(c + share) for every stage (default: ERFNet's 1.2 "
+        "encoder / 1.10 decoder; ENet's 1.02 weighs rare classes up to ~50x).",
+    ),
 ) -> None:
     """Train ERFNet (two stages) or Gated-SCNN with the paper's recipe; torchrun runs it on several GPUs."""
     from hybridtrav.segmentation.train import train
@@ -77,6 +82,7 @@ def train_command(
             progress=progress,
             photometric=photometric,
             init_model=init_model,
+            class_weight_c=class_weight_c,
         )
         results = train(cfg)
     except (ValueError, FileNotFoundError, KeyError) as error:

@@ -162,11 +162,12 @@ def train(cfg: TrainConfig) -> dict[str, Path]:
                 )
         results: dict[str, Path] = {}
         for spec in stages:
-            weights = torch.as_tensor(erfnet_class_weights(counts, spec.c, IGNORE_TRAIN_ID))
+            c = cfg.class_weight_c if cfg.class_weight_c is not None else spec.c
+            weights = torch.as_tensor(erfnet_class_weights(counts, c, IGNORE_TRAIN_ID))
             log.info(
                 "stage %s: class weights (c=%.2f) %s",
                 spec.name,
-                spec.c,
+                c,
                 [round(float(w), 3) for w in weights],
             )
             results[spec.name] = run_stage(cfg, ctx, spec, weights, train_loader, val_loader, log)

@@ -47,6 +47,7 @@ class TrainConfig:
     progress: bool = True
     photometric: bool = False  # photometric jitter on top of the ERFNet augmentation
     init_model: Path | None = None  # an exported model to fine-tune (all weights; decoder stage)
+    class_weight_c: float | None = None  # c of w = 1/ln(c + p) for every stage (None: the recipe's)
 
     def __post_init__(self) -> None:
         self.data_root = Path(self.data_root)
@@ -66,6 +67,8 @@ class TrainConfig:
         for name in ("epochs", "batch_size"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}")
+        if self.class_weight_c is not None and not 1.0 < self.class_weight_c <= 2.0:
+            raise ValueError(f"class_weight_c must lie in (1, 2], got {self.class_weight_c}")
         if self.init_model is not None:
             self.init_model = Path(self.init_model)
             if not self.init_model.is_file():

@@ -150,3 +150,17 @@ def test_gscnn_trains_with_the_same_trainer_and_exports(rellis_sample_dir, tmp_p
 
     mask = segmenter.segment(np.zeros((40, 64, 3), np.uint8))
     assert mask.shape == (40, 64) and segmenter.model_name == "gscnn"
+
+
+def test_class_weight_c_overrides_the_recipe_for_every_stage(rellis_sample_dir, tmp_path):
+    """c = 1.02 (ENet's): an absent class gets 1 / ln(1.02) = 50.50 instead of 1 / ln(1.10) = 10.49."""
+    root = make_tiny_rellis(rellis_sample_dir, tmp_path / "data")
+    out = tmp_path / "run"
+    train(_config(root, out, stage="decoder", class_weight_c=1.02))
+    line = next(x for x in (out / "train.log").read_text().splitlines() if "class weights" in x)
+    assert "stage decoder: class weights (c=1.02)" in line
+    weights = [float(w) for w in line.split("[", 1)[1].rstrip("]").split(",")]
+    assert weights[0] == 0.0 and max(weights) == pytest.approx(50.50, abs=0.01)
+    for bad in (1.0, 0.5, 3.0):
+        with pytest.raises(ValueError, match="class_weight_c"):
+            _config(root, out, class_weight_c=bad)
