@@ -6,6 +6,7 @@
 // no tail evaluation; the row loops screen them branch-free (selects of int masks, so that GCC
 // vectorises them) and leave only the cells near a limit to a scalar pass of gaussian_upper_tail.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -41,6 +42,16 @@ inline float screened_exceedance(float mean, float var, float limit, float& z) {
     z = d / std::sqrt(var);
     const float value = hard ? hard_value : (far ? far_value : kNeedsTail);
     return mean == mean ? value : std::numeric_limits<float>::quiet_NaN();
+}
+
+/// The variance of the filter's step from its second window's bounds: the spread upper - raw squared
+/// times step_scale2; 2 var_max (the larger window variance) where the spread is not finite; 0 where it
+/// is negative. Shared by the vectorised row loop and the per-cell on-demand path (the same bits).
+inline float filter_step_variance(float upper, float raw, float var_max, float step_scale2) {
+    const float v = std::max(var_max, 0.0f);
+    const float spread = upper - raw;
+    const float var_h = spread - spread == 0.0f ? spread * spread * step_scale2 : 2.0f * v;
+    return spread < 0.0f ? 0.0f : var_h;
 }
 
 }  // namespace hybridtrav::detail

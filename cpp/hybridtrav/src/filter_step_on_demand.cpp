@@ -1,7 +1,6 @@
 // The filter's step where the lethal definition reads it (see filter_step_on_demand.hpp).
 #include "filter_step_on_demand.hpp"
 
-#include <algorithm>
 #include <limits>
 
 #include "exceedance_screen.hpp"
@@ -33,10 +32,7 @@ HYBRIDTRAV_VECTOR_CLONES void filter_step_on_demand(float h_crit, float step_sca
         float upper, raw;
         second_window_at(windows, c, upper, raw);
         // (exceedance_row's step loops, for one cell)
-        const float v = std::max(windows.var_max[c], 0.0f);
-        const float spread = upper - raw;
-        const float var_h = spread - spread == 0.0f ? spread * spread * step_scale2 : 2.0f * v;
-        const float variance = spread < 0.0f ? 0.0f : var_h;
+        const float variance = filter_step_variance(upper, raw, windows.var_max[c], step_scale2);
         p_step[c] = screened_exceedance(step[c], variance, h_crit, z_step[c]);
         --count;
     }

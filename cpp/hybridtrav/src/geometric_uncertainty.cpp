@@ -50,6 +50,7 @@ using detail::kNeedsTail;
 using detail::screened_exceedance;
 using detail::exceed_from_variance;
 using detail::kNeedsTan;
+using detail::filter_step_variance;
 
 // The three exceedances of one row: screened in vectorised loops, then the tail (or a tan, for a
 // slope near its limit) cell by cell where needed. `scratch` holds 3 cols floats, `work` 3 cols ints.
@@ -87,10 +88,7 @@ HYBRIDTRAV_VECTOR_CLONES void exceedance_row(const Limits l, int cols, const flo
                                       z_step, work);
     } else {
         for (int c = 0; c < cols; ++c) {  // the step's variance first (a loop with fewer selects vectorises)
-            const float v = std::max(var_max[c], 0.0f);
-            const float spread = windows.step_upper[c] - windows.step_raw[c];
-            const float var_h = spread - spread == 0.0f ? spread * spread * l.step_scale2 : 2.0f * v;
-            z_step[c] = spread < 0.0f ? 0.0f : var_h;
+            z_step[c] = filter_step_variance(windows.step_upper[c], windows.step_raw[c], var_max[c], l.step_scale2);
         }
         for (int c = 0; c < cols; ++c) p_step[c] = screened_exceedance(step[c], z_step[c], l.h_crit, z_step[c]);
     }
