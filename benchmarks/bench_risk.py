@@ -195,6 +195,7 @@ def _projection_rows(repeats: int) -> list[dict]:
 def _segmenter_rows(repeats: int) -> list[dict]:
     """Mask-only against mask + softmax, interleaved so that both see the same machine load."""
     from hybridtrav.pipeline.build import demo_model_path
+    from hybridtrav.segmentation.autotune import paired_ratio
     from hybridtrav.segmentation.segmenter import TorchScriptSegmenter
 
     segmenter = TorchScriptSegmenter(demo_model_path())
@@ -208,15 +209,14 @@ def _segmenter_rows(repeats: int) -> list[dict]:
         probability_times.append(_timed(lambda: segmenter.segment_probabilities(image, (640, 400)), 1,
                                         time.perf_counter)[0])
     mask, probability = min(mask_times), min(probability_times)
-    ratios = [p / m for p, m in zip(probability_times, mask_times)]
     return [
         {"figure": f"demo ERFNet mask only, 640 x 400 in, {segmenter.input_size[0]} x {segmenter.input_size[1]} "
                    f"net, {segmenter.num_threads} threads, {segmenter.precision}", "value": mask, "unit": "ms",
          "note": f"median {statistics.median(mask_times):.1f} ms; autotuned variant {chosen}"},
         {"figure": "  the same with softmax probabilities at network resolution (same variant)", "value": probability,
          "unit": "ms", "target": "<= 1.15 x mask only",
-         "note": f"min/min {probability / mask:.3f}x, median of {len(ratios)} paired ratios "
-                 f"{statistics.median(ratios):.3f}x (round-robin in one process)"},
+         "note": f"min/min {probability / mask:.3f}x, median of {len(mask_times)} paired ratios "
+                 f"{paired_ratio(probability_times, mask_times):.3f}x (round-robin in one process)"},
     ]
 
 

@@ -52,13 +52,6 @@ def _interleaved(entries: list[dict], rounds: int, warmup: int = 2) -> None:
             e["times"].append(time.perf_counter() - start)
 
 
-def paired_ratio(a: list[float], b: list[float]) -> float:
-    """Median over rounds of a[r] / b[r]: two variants timed back to back in each round."""
-    if len(a) != len(b) or not a:
-        raise ValueError(f"paired timings need equal, non-empty lists, got {len(a)} and {len(b)}")
-    return float(statistics.median(x / y for x, y in zip(a, b)))
-
-
 def _camera_image() -> np.ndarray:
     from PIL import Image
 
@@ -96,7 +89,7 @@ def _variant_rows(path: Path, size, frames, real, rounds, cpu) -> list[dict]:
     import torch
     from PIL import Image
 
-    from hybridtrav.segmentation.autotune import thread_counts
+    from hybridtrav.segmentation.autotune import paired_ratio, thread_counts
     from hybridtrav.segmentation.int8 import pixel_agreement
     from hybridtrav.segmentation.segmenter import TorchScriptSegmenter
     from hybridtrav.segmentation.variants import cpu_candidates

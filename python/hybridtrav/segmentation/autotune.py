@@ -34,6 +34,7 @@ __all__ = [
     "VariantRejected",
     "thread_counts",
     "autotune",
+    "paired_ratio",
 ]
 
 log = logging.getLogger(__name__)
@@ -142,7 +143,7 @@ def autotune(
     report.medians = {f"{name}@{n}": t for (name, n), t in medians.items()}
     report.pruned += sorted(f"{name}@{n}" for name, n in set(built) - set(active))
     base_best = min((k for k in medians if k[0] == baseline), key=medians.__getitem__)
-    relative = {key: _paired_ratio(times[key], times[base_best]) for key in active}
+    relative = {key: paired_ratio(times[key], times[base_best]) for key in active}
     best = min(relative, key=relative.__getitem__)
     if relative[best] * (1.0 + noise) >= 1.0:
         best = base_best
@@ -153,11 +154,14 @@ def autotune(
     return built[best], report
 
 
-def _paired_ratio(a: list[float], b: list[float]) -> float:
+def paired_ratio(a: Sequence[float], b: Sequence[float]) -> float:
     """Median over rounds of a[r] / b[r]. Both were timed in the same round, so a burst of load
     from other processes that spans a round cancels; medians taken apart do not cancel it (a burst
-    that starts mid-round makes whichever variant runs after it look slower)."""
-    return statistics.median(x / y for x, y in zip(a, b))
+    that starts mid-round makes whichever variant runs after it look slower). Also the benchmarks'
+    paired figures (bench_segmentation, bench_risk)."""
+    if len(a) != len(b) or not a:
+        raise ValueError(f"paired timings need equal, non-empty lists, got {len(a)} and {len(b)}")
+    return float(statistics.median(x / y for x, y in zip(a, b)))
 
 
 def _prune(

@@ -86,6 +86,9 @@ def test_a_load_burst_that_starts_mid_round_does_not_decide():
     _, report = _tune(clock, {"plain": cost(0.010), "frozen": cost(0.0093)})
     assert report.medians == pytest.approx({"plain@1": 0.010, "frozen@1": 0.0279})
     assert report.chosen == "frozen"
+    assert tuning.paired_ratio([2.0, 9.0, 3.0], [1.0, 3.0, 2.0]) == 2.0  # ratios 2, 3, 1.5
+    with pytest.raises(ValueError, match="equal, non-empty"):
+        tuning.paired_ratio([1.0], [1.0, 2.0])
 
 
 def test_thread_count_is_tuned_and_hopeless_counts_are_not_timed():
