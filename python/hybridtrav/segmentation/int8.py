@@ -1,4 +1,4 @@
-"""An int8 variant of an exported ERFNet (PyTorch x86 quantisation, FX graph mode), and its check.
+"""An int8 variant of an exported ERFNet (PyTorch x86 quantisation, fbgemm engine, FX graph mode), and its check.
 
 ``quantize_int8(module, calibration)`` rebuilds the eager ERFNet from the weights inside an exported
 TorchScript file, quantises it statically for the x86 backend (per-channel int8 weights, per-tensor
@@ -20,14 +20,40 @@ import numpy as np
 import torch
 from torch import nn
 
-__all__ = ["MIN_AGREEMENT", "quantize_int8", "pixel_agreement", "int8_supported"]
+__all__ = ["MIN_AGREEMENT", "quantize_int8", "pixel_agreement", "int8_supported", "int8_engine", "int8_reduce_range"]
 
 MIN_AGREEMENT = 0.98  # fraction of pixels on which int8 and fp32 must give the same class
 
 
 def int8_supported() -> bool:
     """True when this torch build has the x86 (fbgemm/oneDNN) quantised kernels."""
-    return "x86" in torch.backends.quantized.supported_engines
+    return int8_engine() is not None
+
+
+def int8_engine() -> str | None:
+    """The quantised engine the int8 path uses: fbgemm where this torch has it, else x86, else None.
+
+    Not ``x86`` first: that engine hands some operators to oneDNN on CPUs with AVX-512 VNNI / AMX,
+    and there the int8 ERFNet's masks agreed with fp32 on 0.4 % of the pixels (Intel Xeon with
+    amx_int8, torch 2.13; oneDNN refuses the upsampler's transposed convolution with output padding
+    when asked directly). fbgemm, the engine ``x86`` wraps, gave 98.3-99.1 % on the same frames,
+    and is what ``x86`` runs on AVX2-only CPUs anyway.
+    """
+    engines = torch.backends.quantized.supported_engines
+    for engine in ("fbgemm", "x86"):
+        if engine in engines:
+            return engine
+    return None
+
+
+def int8_reduce_range(flags: set[str] | None = None) -> bool:
+    """Whether activations use 7 bits instead of 8: needed where the int8 dot product is AVX2's
+    ``vpmaddubsw``, whose int16 sums saturate; not where the CPU has VNNI (int32 sums), where the
+    full range gave 99.1 % agreement against 98.3 % reduced (same frames as ``int8_engine``)."""
+    from hybridtrav.segmentation.cpu_inference import cpu_flags
+
+    flags = cpu_flags() if flags is None else flags
+    return not ({"avx512_vnni", "avx_vnni", "amx_int8"} & set(flags))
 
 
 class _Body(nn.Module):
@@ -72,9 +98,10 @@ def quantize_int8(
 
     if not calibration:
         raise ValueError("quantize_int8 needs at least one calibration frame")
-    if not int8_supported():
-        raise RuntimeError("this torch build has no x86 quantised kernels")
-    torch.backends.quantized.engine = "x86"
+    engine = int8_engine()
+    if engine is None:
+        raise RuntimeError("this torch build has no x86 quantised kernels (fbgemm or x86 engine)")
+    torch.backends.quantized.engine = engine
     # ERFNet's downsampler concatenates a convolution and a max-pool whose int8 scales differ;
     # the quantised cat requantises them and torch warns on every call. The agreement check
     # measures the effect (99.6 % of pixels unchanged on held-out synthetic frames).
@@ -83,7 +110,7 @@ def quantize_int8(
     width, height = int(module.input_width), int(module.input_height)
     # MinMax observers: the histogram observer of the default mapping costs about a minute per
     # frame on a 2-core CPU and gave no better agreement on the synthetic frames.
-    activation = MinMaxObserver.with_args(dtype=torch.quint8, reduce_range=True)
+    activation = MinMaxObserver.with_args(dtype=torch.quint8, reduce_range=int8_reduce_range())
     per_channel = QConfig(
         activation=activation,
         weight=PerChannelMinMaxObserver.with_args(
