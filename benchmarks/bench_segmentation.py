@@ -10,7 +10,7 @@ warm-up. Every row names the CPU model and its speed-relevant instruction-set fl
   weights are the shipped model's (trained, so that the int8 agreement is meaningful);
 - the variant ``TorchScriptSegmenter`` chose at load vs the best of the others in the same
   interleaved run: their ratio (target <= 1.05);
-- int8: pixel agreement with fp32 on held-out synthetic frames (world 7, never trained on;
+- bf16 and int8: pixel agreement with fp32 on held-out synthetic frames (world 7, never trained on;
   calibrated on other frames of it) and on the real RELLIS-3D frame (target >= 98 %);
 - the shipped path from a 1920x1200 camera image to a 1920x1200 mask, and Gated-SCNN (our
   dilated ResNet-18 regular stream, fixed-seed weights: the cost is the same as trained) through
@@ -131,15 +131,18 @@ def _variant_rows(path: Path, size, frames, real, rounds, cpu) -> list[dict]:
                              f"load {chosen} {medians[chosen]:.4f} s, best other {best} "
                              f"{others[best]:.4f} s (ratio of medians "
                              f"{medians[chosen] / others[best]:.3f}); {cpu}"})  # fmt: skip
-    if "int8" in built:
-        plain = built["plain"]
+    # The reduced-precision variants against fp32, on frames neither was calibrated on (bf16 has no
+    # calibration; the autotuner checks int8's agreement at load, bf16's only here).
+    for name, target, calibrated in (("bf16", "", ""),
+                                     ("int8", ">= 98", f", calibrated on {len(frames[::2])} other frames")):
+        if name not in built:
+            continue
         for label, check in (("held-out synthetic frames (world 7)", frames[1::2]),
                              ("the real RELLIS-3D frame", [real])):  # fmt: skip
-            rows.append({"figure": f"{tag} int8 pixel agreement with fp32, {label}",
-                         "value": 100.0 * pixel_agreement(plain, built["int8"], check),
-                         "unit": "%", "target": ">= 98",
-                         "note": f"{len(check)} frame(s), calibrated on {len(frames[::2])} other "
-                                 f"frames; {cpu}"})  # fmt: skip
+            rows.append({"figure": f"{tag} {name} pixel agreement with fp32, {label}",
+                         "value": 100.0 * pixel_agreement(built["plain"], built[name], check),
+                         "unit": "%", "target": target,
+                         "note": f"{len(check)} frame(s){calibrated}; {cpu}"})  # fmt: skip
     return rows
 
 
