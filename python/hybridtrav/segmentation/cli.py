@@ -53,6 +53,9 @@ def train_command(
         help="c of the class weights 1/ln(c + share) for every stage (default: ERFNet's 1.2 "
         "encoder / 1.10 decoder; ENet's 1.02 weighs rare classes up to ~50x).",
     ),
+    precision: str = typer.Option(
+        "auto", help="fp32, bf16 (autocast; needs native bf16) or auto (bf16 where the device has it)."
+    ),
 ) -> None:
     """Train ERFNet (two stages) or Gated-SCNN with the paper's recipe; torchrun runs it on several GPUs."""
     from hybridtrav.segmentation.train import train
@@ -83,6 +86,7 @@ def train_command(
             photometric=photometric,
             init_model=init_model,
             class_weight_c=class_weight_c,
+            precision=precision,
         )
         results = train(cfg)
     except (ValueError, FileNotFoundError, KeyError) as error:

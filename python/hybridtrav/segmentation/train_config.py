@@ -48,6 +48,7 @@ class TrainConfig:
     photometric: bool = False  # photometric jitter on top of the ERFNet augmentation
     init_model: Path | None = None  # an exported model to fine-tune (all weights; decoder stage)
     class_weight_c: float | None = None  # c of w = 1/ln(c + p) for every stage (None: the recipe's)
+    precision: str = "auto"  # fp32, bf16 (autocast) or auto: bf16 where native (train_precision.py)
 
     def __post_init__(self) -> None:
         self.data_root = Path(self.data_root)
@@ -67,6 +68,10 @@ class TrainConfig:
         for name in ("epochs", "batch_size"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, got {getattr(self, name)}")
+        from hybridtrav.segmentation.train_precision import PRECISIONS
+
+        if self.precision not in PRECISIONS:
+            raise ValueError(f"precision must be one of {PRECISIONS}, got {self.precision!r}")
         if self.class_weight_c is not None and not 1.0 < self.class_weight_c <= 2.0:
             raise ValueError(f"class_weight_c must lie in (1, 2], got {self.class_weight_c}")
         if self.init_model is not None:

@@ -31,6 +31,7 @@ from hybridtrav.segmentation.export import load_exported_weights
 from hybridtrav.segmentation.gscnn_loss import DualTaskLoss
 from hybridtrav.segmentation.metrics import confusion_matrix, iou_from_confusion
 from hybridtrav.segmentation.train_config import TrainConfig, build_model
+from hybridtrav.segmentation.train_precision import forward_context, resolve_precision, to_input_layout
 from hybridtrav.segmentation.transforms import downscale_label
 
 __all__ = ["StageSpec", "run_stage", "validate"]
@@ -60,6 +61,11 @@ def _progress(enabled: bool) -> Progress:
 
 def _logits(output: torch.Tensor | tuple[torch.Tensor, torch.Tensor]) -> torch.Tensor:
     return output[0] if isinstance(output, tuple) else output
+
+
+def _float(output: torch.Tensor | tuple[torch.Tensor, ...]) -> torch.Tensor | tuple[torch.Tensor, ...]:
+    """The network's output in float32 (the loss is computed in fp32 whatever the forward ran in)."""
+    return tuple(o.float() for o in output) if isinstance(output, tuple) else output.float()
 
 
 @torch.no_grad()
@@ -125,6 +131,8 @@ def run_stage(
     )
     weights = class_weights.to(ctx.device, torch.float32)
     dual_loss = DualTaskLoss(weights).to(ctx.device) if cfg.model == "gscnn" else None
+    precision = resolve_precision(cfg.precision, ctx.device)
+    log.info("stage %s: training precision %s (asked: %s)", spec.name, precision, cfg.precision)
     start_epoch, best = 0, -math.inf
     if cfg.resume and last_path.is_file():
         state = load_checkpoint(last_path)
@@ -161,7 +169,10 @@ def run_stage(
                 )
                 if spec.encoder_only:
                     labels = downscale_label(labels)
-                output = model(images)
+                with forward_context(precision, ctx.device):
+                    output = model(to_input_layout(images, precision))
+                if precision != "fp32":
+                    output = _float(output)
                 if dual_loss is not None:
                     loss, _ = dual_loss(output[0], output[1], labels)
                 else:

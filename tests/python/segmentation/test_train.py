@@ -164,3 +164,39 @@ def test_class_weight_c_overrides_the_recipe_for_every_stage(rellis_sample_dir, 
     for bad in (1.0, 0.5, 3.0):
         with pytest.raises(ValueError, match="class_weight_c"):
             _config(root, out, class_weight_c=bad)
+
+
+def test_training_precision_is_bf16_only_where_the_device_computes_it(monkeypatch):
+    from hybridtrav.segmentation import cpu_inference
+    from hybridtrav.segmentation.train_precision import resolve_precision
+
+    cpu = torch.device("cpu")
+    monkeypatch.setattr(cpu_inference, "cpu_supports_bf16", lambda: True)
+    assert resolve_precision("auto", cpu) == "bf16" and resolve_precision("fp32", cpu) == "fp32"
+    monkeypatch.setattr(cpu_inference, "cpu_supports_bf16", lambda: False)
+    assert resolve_precision("auto", cpu) == "fp32"
+    with pytest.raises(ValueError, match="needs native bfloat16"):
+        resolve_precision("bf16", cpu)
+    with pytest.raises(ValueError, match="precision must be one of"):
+        resolve_precision("fp16", cpu)
+    with pytest.raises(ValueError, match="precision must be one of"):
+        TrainConfig(data_root=Path("."), out_dir=Path("."), precision="half")
+
+
+def test_bf16_training_runs_the_forward_in_bf16_and_keeps_float32_weights(rellis_sample_dir, tmp_path, monkeypatch):
+    """Same data, seed and init: the bf16-autocast run's weights differ from the fp32 run's (its forward
+    rounded to bf16), both are float32 and finite, and the log names the precision each ran in."""
+    from hybridtrav.segmentation import cpu_inference
+
+    monkeypatch.setattr(cpu_inference, "cpu_supports_bf16", lambda: True)  # autocast runs on any CPU
+    root = make_tiny_rellis(rellis_sample_dir, tmp_path / "data")
+    weights = {}
+    for precision in ("fp32", "bf16"):
+        out = tmp_path / precision
+        path = train(_config(root, out, stage="decoder", precision=precision))["decoder"]
+        weights[precision] = load_checkpoint(path)["model"]
+        assert f"stage decoder: training precision {precision} (asked: {precision})" in (out / "train.log").read_text()
+    name = "decoder.output_conv.weight"
+    a, b = weights["fp32"][name], weights["bf16"][name]
+    assert a.dtype == b.dtype == torch.float32 and torch.isfinite(b).all()
+    assert not torch.equal(a, b)
