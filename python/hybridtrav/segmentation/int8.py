@@ -124,6 +124,10 @@ def quantize_int8(
     )
     mapping = QConfigMapping().set_global(per_channel)
     mapping = mapping.set_object_type(nn.ConvTranspose2d, per_tensor)
+    # The first block (3 input channels: little work) and the last layer (the logits whose argmax is
+    # the mask) stay fp32: with both in int8, 1.9 % of a real frame's pixels changed class on the
+    # Xeon, with them in fp32 1.2 % (3.5 % -> 2.7 % with AVX2's 7-bit activations), same frames.
+    mapping = mapping.set_module_name("encoder.initial_block", None).set_module_name("decoder.output_conv", None)
     example = (torch.zeros(1, 3, height, width),)
     with warnings.catch_warnings():  # FX quantisation is deprecated upstream in favour of torchao
         warnings.simplefilter("ignore")
