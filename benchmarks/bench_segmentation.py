@@ -10,8 +10,9 @@ warm-up. Every row names the CPU model and its speed-relevant instruction-set fl
   weights are the shipped model's (trained, so that the int8 agreement is meaningful);
 - the variant ``TorchScriptSegmenter`` chose at load vs the best of the others in the same
   interleaved run: their ratio (target <= 1.05);
-- bf16 and int8: pixel agreement with fp32 on held-out synthetic frames (world 7, never trained on;
-  calibrated on other frames of it) and on the real RELLIS-3D frame (target >= 98 %);
+- bf16 and int8: pixel agreement with fp32 on held-out synthetic frames (world 7, never trained on)
+  and on the real RELLIS-3D frame; int8 is calibrated on other frames of world 7 and has the target
+  >= 98 % (bf16 needs no calibration and has no target of the issue's);
 - the shipped path from a 1920x1200 camera image to a 1920x1200 mask, and Gated-SCNN (our
   dilated ResNet-18 regular stream, fixed-seed weights: the cost is the same as trained) through
   the shipped path and as an eager fp32 forward.

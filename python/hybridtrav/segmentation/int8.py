@@ -1,7 +1,7 @@
-"""An int8 variant of an exported ERFNet (PyTorch x86 quantisation, fbgemm engine, FX graph mode), and its check.
+"""An int8 variant of an exported ERFNet (PyTorch quantisation, fbgemm engine, FX graph mode), and its check.
 
 ``quantize_int8(module, calibration)`` rebuilds the eager ERFNet from the weights inside an exported
-TorchScript file, quantises it statically for the x86 backend (per-channel int8 weights, per-tensor
+TorchScript file, quantises it statically for fbgemm (per-channel int8 weights, per-tensor
 uint8 activations whose ranges come from the calibration frames; Conv+BatchNorm+ReLU fused), wraps
 it in the same preprocessing as the export (so it takes the same uint8 image and gives the same
 raw-id mask) and scripts it. ``pixel_agreement`` is the fraction of pixels on which two segmenters give the
@@ -20,17 +20,24 @@ import numpy as np
 import torch
 from torch import nn
 
-__all__ = ["MIN_AGREEMENT", "quantize_int8", "pixel_agreement", "int8_supported", "int8_engine", "int8_reduce_range"]
+__all__ = [
+    "MIN_AGREEMENT",
+    "quantize_int8",
+    "pixel_agreement",
+    "int8_supported",
+    "int8_engine",
+    "int8_reduce_range",
+]
 
 MIN_AGREEMENT = 0.98  # fraction of pixels on which int8 and fp32 must give the same class
 
 
 def int8_supported() -> bool:
-    """True when this torch build has the x86 (fbgemm/oneDNN) quantised kernels."""
+    """True when this torch build has an x86 quantised engine (fbgemm, or x86 which wraps it)."""
     return int8_engine() is not None
 
 
-def int8_engine() -> str | None:
+def int8_engine(engines: Sequence[str] | None = None) -> str | None:
     """The quantised engine the int8 path uses: fbgemm where this torch has it, else x86, else None.
 
     Not ``x86`` first: that engine hands some operators to oneDNN on CPUs with AVX-512 VNNI / AMX,
@@ -39,7 +46,7 @@ def int8_engine() -> str | None:
     when asked directly). fbgemm, the engine ``x86`` wraps, gave 98.3-99.1 % on the same frames,
     and is what ``x86`` runs on AVX2-only CPUs anyway.
     """
-    engines = torch.backends.quantized.supported_engines
+    engines = torch.backends.quantized.supported_engines if engines is None else engines
     for engine in ("fbgemm", "x86"):
         if engine in engines:
             return engine
@@ -48,12 +55,13 @@ def int8_engine() -> str | None:
 
 def int8_reduce_range(flags: set[str] | None = None) -> bool:
     """Whether activations use 7 bits instead of 8: needed where the int8 dot product is AVX2's
-    ``vpmaddubsw``, whose int16 sums saturate; not where the CPU has VNNI (int32 sums), where the
-    full range gave 99.1 % agreement against 98.3 % reduced (same frames as ``int8_engine``)."""
+    ``vpmaddubsw``, whose int16 sums saturate; not where the CPU has AVX-512 VNNI (int32 sums), where
+    the full range gave 99.1 % agreement against 98.3 % reduced (same frames as ``int8_engine``).
+    AVX-VNNI without AVX-512 (some desktop CPUs) does not count: fbgemm's VNNI kernels are AVX-512's."""
     from hybridtrav.segmentation.cpu_inference import cpu_flags
 
     flags = cpu_flags() if flags is None else flags
-    return not ({"avx512_vnni", "avx_vnni", "amx_int8"} & set(flags))
+    return "avx512_vnni" not in set(flags)
 
 
 class _Body(nn.Module):
@@ -88,23 +96,33 @@ def quantize_int8(
 
     ``calibration``: (H, W, 3) uint8 RGB frames like those the model will see (a few suffice).
     Raises ValueError for a non-ERFNet model or no frames, RuntimeError where this torch has no
-    x86 quantised kernels.
+    x86 quantised kernels. Sets ``torch.backends.quantized.engine`` only while it quantises.
     """
+    if not calibration:
+        raise ValueError("quantize_int8 needs at least one calibration frame")
+    engine = int8_engine()
+    if engine is None:
+        raise RuntimeError("this torch build has no x86 quantised kernels (fbgemm or x86 engine)")
+    previous = torch.backends.quantized.engine
+    torch.backends.quantized.engine = engine  # packs the weights for this engine
+    try:
+        return _quantize(module, calibration)
+    finally:  # the process's other quantised code keeps its engine
+        torch.backends.quantized.engine = previous
+
+
+def _quantize(
+    module: torch.jit.ScriptModule, calibration: Sequence[np.ndarray]
+) -> torch.jit.ScriptModule:
     from torch.ao.quantization import QConfig, QConfigMapping
     from torch.ao.quantization.observer import MinMaxObserver, PerChannelMinMaxObserver
     from torch.ao.quantization.quantize_fx import convert_fx, prepare_fx
 
     from hybridtrav.segmentation.export import SegmentationWrapper
 
-    if not calibration:
-        raise ValueError("quantize_int8 needs at least one calibration frame")
-    engine = int8_engine()
-    if engine is None:
-        raise RuntimeError("this torch build has no x86 quantised kernels (fbgemm or x86 engine)")
-    torch.backends.quantized.engine = engine
     # ERFNet's downsampler concatenates a convolution and a max-pool whose int8 scales differ;
     # the quantised cat requantises them and torch warns on every call. The agreement check
-    # measures the effect (99.6 % of pixels unchanged on held-out synthetic frames).
+    # measures the effect (docs/segmentation.md has the figures per CPU).
     warnings.filterwarnings("ignore", message="All inputs of this cat operator must share")
     body = _eager_erfnet(module)
     width, height = int(module.input_width), int(module.input_height)
@@ -127,7 +145,8 @@ def quantize_int8(
     # The first block (3 input channels: little work) and the last layer (the logits whose argmax is
     # the mask) stay fp32: with both in int8, 1.9 % of a real frame's pixels changed class on the
     # Xeon, with them in fp32 1.2 % (3.5 % -> 2.7 % with AVX2's 7-bit activations), same frames.
-    mapping = mapping.set_module_name("encoder.initial_block", None).set_module_name("decoder.output_conv", None)
+    for fp32_layer in ("encoder.initial_block", "decoder.output_conv"):
+        mapping = mapping.set_module_name(fp32_layer, None)
     example = (torch.zeros(1, 3, height, width),)
     with warnings.catch_warnings():  # FX quantisation is deprecated upstream in favour of torchao
         warnings.simplefilter("ignore")

@@ -30,6 +30,7 @@ from hybridtrav.segmentation.dataset import RellisImageDataset, load_split
 from hybridtrav.segmentation.distributed import DistContext, setup_distributed, teardown_distributed
 from hybridtrav.segmentation.train_config import TrainConfig
 from hybridtrav.segmentation.train_loop import StageSpec, run_stage
+from hybridtrav.segmentation.train_precision import resolve_precision
 
 __all__ = ["train", "pixel_counts"]
 
@@ -127,8 +128,13 @@ def train(cfg: TrainConfig) -> dict[str, Path]:
     _setup_logging(cfg, ctx)
     torch.manual_seed(cfg.seed)
     try:
+        # Before the data scan: an impossible precision fails at once.
+        precision = resolve_precision(cfg.precision, ctx.device)
         if cfg.stage == "pretrain":
             from hybridtrav.segmentation.pretrain import pretrain_encoder
+
+            if cfg.precision == "bf16":
+                raise ValueError("--stage pretrain runs in fp32; precision 'bf16' is for the segmentation stages")
 
             return {"pretrain": pretrain_encoder(cfg, ctx, log)}
         train_loader, val_loader, train_set = _loaders(cfg, ctx)
@@ -170,7 +176,9 @@ def train(cfg: TrainConfig) -> dict[str, Path]:
                 c,
                 [round(float(w), 3) for w in weights],
             )
-            results[spec.name] = run_stage(cfg, ctx, spec, weights, train_loader, val_loader, log)
+            results[spec.name] = run_stage(
+                cfg, ctx, spec, weights, train_loader, val_loader, log, precision=precision
+            )
         return results
     finally:
         teardown_distributed(ctx)

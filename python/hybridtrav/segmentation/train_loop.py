@@ -117,8 +117,12 @@ def run_stage(
     train_loader: DataLoader,
     val_loader: DataLoader,
     log: logging.Logger,
+    precision: str | None = None,
 ) -> Path:
-    """Train one stage for ``cfg.epochs`` epochs; return the path of its best weights."""
+    """Train one stage for ``cfg.epochs`` epochs; return the path of its best weights.
+
+    ``precision``: ``fp32`` or ``bf16`` as ``train_precision.resolve_precision`` gave it (None:
+    resolved here from ``cfg.precision``)."""
     stage_dir = cfg.out_dir / spec.name
     last_path, best_path = stage_dir / "last.pt", stage_dir / "best.pt"
     model = _prepare_model(cfg, ctx, spec, log)
@@ -131,7 +135,7 @@ def run_stage(
     )
     weights = class_weights.to(ctx.device, torch.float32)
     dual_loss = DualTaskLoss(weights).to(ctx.device) if cfg.model == "gscnn" else None
-    precision = resolve_precision(cfg.precision, ctx.device)
+    precision = precision or resolve_precision(cfg.precision, ctx.device)
     log.info("stage %s: training precision %s (asked: %s)", spec.name, precision, cfg.precision)
     start_epoch, best = 0, -math.inf
     if cfg.resume and last_path.is_file():
@@ -214,6 +218,7 @@ def run_stage(
                 "width": cfg.width,
                 "height": cfg.height,
                 "stage": spec.name,
+                "precision": precision,  # what the stage ran in ("auto" resolved)
             }
             if improved:
                 save_checkpoint(

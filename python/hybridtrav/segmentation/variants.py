@@ -8,7 +8,7 @@ See :mod:`hybridtrav.segmentation.autotune` for how they are timed and chosen. E
 - ``frozen``: ``torch.jit.freeze`` (constants folded, BatchNorm folded into convolutions);
 - ``frozen-ofi``: frozen plus ``torch.jit.optimize_for_inference``;
 - ``bf16``: bfloat16 weights, frozen and optimised, only where the CPU has native bf16;
-- ``int8``: the x86-quantised ERFNet (:mod:`hybridtrav.segmentation.int8`), only when calibration
+- ``int8``: the int8-quantised ERFNet (fbgemm) (:mod:`hybridtrav.segmentation.int8`), only when calibration
   frames are given and its masks agree with fp32 on >= 98 % of the held-out pixels;
 - on CUDA: ``cuda-fp32`` (the baseline) and ``cuda-fp16`` (half precision).
 """

@@ -263,20 +263,23 @@ def test_int8_shipped_model_agrees_with_fp32_on_an_unseen_synthetic_frame(tmp_pa
     simulate_sequence(tmp_path / "seq", SimConfig(seed=7, frames=2, workers=1))
     frames = [f.image for f in Rellis3DSequence(tmp_path / "seq")]
     fp32 = torch.jit.load(str(demo_model_path())).eval()
+    engine = torch.backends.quantized.engine
     int8 = quantize_int8(fp32, frames[:1])
+    assert torch.backends.quantized.engine == engine  # set only while quantising
     agreement = pixel_agreement(fp32, int8, frames[1:])
     assert MIN_AGREEMENT <= agreement < 1.0  # int8 changes some pixels, but few
     tuned = TorchScriptSegmenter(demo_model_path(), precision="int8", int8_frames=frames, warmup=0)
     assert tuned.precision == "int8" and float(tuned.tuning.notes["int8 agreement"]) >= 0.98
 
 
-def test_int8_uses_fbgemm_and_the_full_activation_range_only_with_vnni():
+def test_int8_uses_fbgemm_and_the_full_activation_range_only_with_avx512_vnni():
     from hybridtrav.segmentation.int8 import int8_engine, int8_reduce_range
 
-    engines = torch.backends.quantized.supported_engines
-    # the x86 engine routes to oneDNN on AMX CPUs, where the int8 ERFNet agreed on 0.4 % of pixels
-    assert int8_engine() == ("fbgemm" if "fbgemm" in engines else "x86" if "x86" in engines else None)
+    # x86 routes to oneDNN on AMX CPUs, where the int8 ERFNet agreed with fp32 on 0.4 % of pixels
+    assert int8_engine(["qnnpack", "x86", "fbgemm", "onednn"]) == "fbgemm"
+    assert int8_engine(["x86", "qnnpack"]) == "x86"
+    assert int8_engine(["qnnpack", "onednn"]) is None
     assert int8_reduce_range({"sse4_2", "avx2", "fma"}) is True  # vpmaddubsw's int16 sums saturate
     assert int8_reduce_range({"avx2", "avx512f", "avx512_vnni"}) is False
-    assert int8_reduce_range({"avx2", "avx_vnni"}) is False
+    assert int8_reduce_range({"avx2", "avx_vnni"}) is True  # fbgemm's VNNI kernels are AVX-512's
     assert int8_reduce_range(set()) is True

@@ -30,6 +30,7 @@ def _config(root: Path, out: Path, **kw) -> TrainConfig:
         num_workers=0,
         progress=False,
         lr=5e-3,
+        precision="fp32",  # the same path on every CPU; bf16 has its own tests below
     )
     base.update(kw)
     return TrainConfig(**base)
@@ -183,20 +184,51 @@ def test_training_precision_is_bf16_only_where_the_device_computes_it(monkeypatc
         TrainConfig(data_root=Path("."), out_dir=Path("."), precision="half")
 
 
-def test_bf16_training_runs_the_forward_in_bf16_and_keeps_float32_weights(rellis_sample_dir, tmp_path, monkeypatch):
-    """Same data, seed and init: the bf16-autocast run's weights differ from the fp32 run's (its forward
-    rounded to bf16), both are float32 and finite, and the log names the precision each ran in."""
+def test_bf16_training_runs_the_forward_in_bf16_and_keeps_float32_weights(
+    rellis_sample_dir, tmp_path, monkeypatch
+):
+    """Same data, seed and init: in the bf16 run every convolution's output is bf16 (autocast ran),
+    the weights stay float32 and finite, the log and best.pt name the precision each run had."""
+    from torch import nn
+
     from hybridtrav.segmentation import cpu_inference
 
     monkeypatch.setattr(cpu_inference, "cpu_supports_bf16", lambda: True)  # autocast runs on any CPU
     root = make_tiny_rellis(rellis_sample_dir, tmp_path / "data")
-    weights = {}
-    for precision in ("fp32", "bf16"):
-        out = tmp_path / precision
-        path = train(_config(root, out, stage="decoder", precision=precision))["decoder"]
-        weights[precision] = load_checkpoint(path)["model"]
-        assert f"stage decoder: training precision {precision} (asked: {precision})" in (out / "train.log").read_text()
+    weights, dtypes = {}, {}
+
+    def record(module, inputs, output):
+        if isinstance(module, nn.Conv2d) and module.training:
+            dtypes[precision].add(output.dtype)
+
+    hook = nn.modules.module.register_module_forward_hook(record)
+    try:
+        for precision in ("fp32", "bf16"):
+            dtypes[precision] = set()
+            out = tmp_path / precision
+            cfg = _config(root, out, stage="decoder", precision=precision, device="cpu")
+            best = load_checkpoint(train(cfg)["decoder"])
+            weights[precision] = best["model"]
+            assert best["precision"] == precision
+            log = (out / "train.log").read_text()
+            assert f"stage decoder: training precision {precision} (asked: {precision})" in log
+    finally:
+        hook.remove()
+    assert dtypes == {"fp32": {torch.float32}, "bf16": {torch.bfloat16}}
     name = "decoder.output_conv.weight"
     a, b = weights["fp32"][name], weights["bf16"][name]
     assert a.dtype == b.dtype == torch.float32 and torch.isfinite(b).all()
     assert not torch.equal(a, b)
+
+
+def test_bf16_is_refused_before_any_data_is_read(tmp_path, monkeypatch):
+    from hybridtrav.segmentation import cpu_inference
+
+    monkeypatch.setattr(cpu_inference, "cpu_supports_bf16", lambda: False)
+    cfg = _config(tmp_path / "missing", tmp_path / "run", precision="bf16", device="cpu")
+    with pytest.raises(ValueError, match="needs native bfloat16"):
+        train(cfg)
+    monkeypatch.setattr(cpu_inference, "cpu_supports_bf16", lambda: True)
+    cfg = _config(tmp_path / "missing", tmp_path / "run", stage="pretrain", precision="bf16", device="cpu")
+    with pytest.raises(ValueError, match="pretrain runs in fp32"):
+        train(cfg)
