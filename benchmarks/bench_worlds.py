@@ -1,4 +1,4 @@
-"""Multi-world evaluation as a benchmark: the pipeline on 22 simulated worlds, three segmenters.
+"""Multi-world evaluation as a benchmark: the pipeline on 28 simulated worlds, three segmenters.
 
 Figures (``hybridtrav.evaluation.worlds``; definitions in docs/lethal.md and the module docstring):
 per segmenter, the mean and worst true-obstacle recall and false lethal share on the cells seen by
@@ -7,8 +7,9 @@ and the planned path's cost over the true-map optimum; and the wall time of the 
 (simulation of uncached worlds included), run at ``nice -n 10`` on the shared 2-core machine.
 
 The worlds are the seeds of record (``evaluation/worlds.py``): 4 investigation worlds, 6 held out
-until 2026-12-16, 6 held out until 2026-12-17 and 6 fresh held-out ones (simulated at the start of
-session 4, scored once in its final run), aggregated per group. The same evaluation is the command ``hybridtrav evaluate-worlds``.
+until 2026-12-16, 6 held out until 2026-12-17, 6 held out in session 4 (scored once in its final
+run, looked at since) and 6 fresh held-out ones (simulated at the start of session 6, scored once in
+its final run), aggregated per group. The same evaluation is the command ``hybridtrav evaluate-worlds``.
 ``--quick`` (and ``make bench`` with quick set): 2 worlds x 10 frames, oracle and geometry only.
 The full run writes the per-world tables to ``benchmarks/results/worlds.md`` and the plot to
 ``docs/images/worlds_recall_false_lethal.png``. Run alone with

@@ -47,15 +47,20 @@ log = logging.getLogger(__name__)
 # simulated and scored once after the session-3 changes (and looked at in session 4: world 113's
 # plan). The session-4 held-out seeds were simulated (drives and ERFNet masks, nothing scored) at
 # the start of session 4 and scored once, in its final run (the risk work's seeds 101-104, 131,
-# 137, 139, 149 are not among them).
+# 137, 139, 149 are not among them); looked at since (world 151's plan). The session-6 held-out
+# seeds were simulated at the start of session 6 and scored once, in its final run (nothing of the
+# map changed in session 6).
 INVESTIGATION_SEEDS = (11, 23, 37, 41)
 FIRST_HELDOUT_SEEDS = (5, 17, 29, 53, 61, 73)
 FRESH_HELDOUT_SEEDS = (83, 89, 97, 107, 113, 127)
 SESSION4_HELDOUT_SEEDS = (151, 157, 163, 167, 173, 179)
-HELDOUT_SEEDS = FIRST_HELDOUT_SEEDS + FRESH_HELDOUT_SEEDS + SESSION4_HELDOUT_SEEDS
+SESSION6_HELDOUT_SEEDS = (191, 193, 197, 199, 211, 223)
+HELDOUT_SEEDS = FIRST_HELDOUT_SEEDS + FRESH_HELDOUT_SEEDS + SESSION4_HELDOUT_SEEDS + SESSION6_HELDOUT_SEEDS
 ALL_SEEDS = INVESTIGATION_SEEDS + HELDOUT_SEEDS
 SEED_GROUPS = {"investigation": INVESTIGATION_SEEDS, "held-out 12-16 (seen since)": FIRST_HELDOUT_SEEDS,
-               "held-out 12-17 (seen since)": FRESH_HELDOUT_SEEDS, "fresh held-out": SESSION4_HELDOUT_SEEDS}
+               "held-out 12-17 (seen since)": FRESH_HELDOUT_SEEDS,
+               "held-out session 4 (seen since)": SESSION4_HELDOUT_SEEDS,
+               "fresh held-out": SESSION6_HELDOUT_SEEDS}
 QUICK_SEEDS = (11, 23)
 
 

@@ -30,7 +30,8 @@ class PlannerConfig(BaseModel):
     ``in_place_rotation`` None mean "from the robot preset" (the pipeline configuration fills them);
     the planner itself needs numbers. ``unknown``: unknown cells are lethal, cost ``unknown_cost``
     (``cost``), or are left out of the mean (``ignore``); any pose seeing more than
-    ``max_unknown_fraction`` unknown cells is lethal. ``heuristic_weight`` 1.5 (weighted A*) returns
+    ``max_unknown_fraction`` unknown cells is lethal (1.0, the default: none is, unseen ground is
+    planned through at ``unknown_cost``, as nav2's ``allow_unknown``; docs/planning.md says why). ``heuristic_weight`` 1.5 (weighted A*) returns
     a path costing at most 1.5x the optimum, in practice 2-4 % more, with 10-2000x fewer expansions
     (docs/planning.md, Speed); 1.0 is the optimum on the lattice.
     """
@@ -44,7 +45,7 @@ class PlannerConfig(BaseModel):
     cost_weight: float = Field(10.0, ge=0.0, allow_inf_nan=False)
     unknown: UnknownPolicy = "cost"
     unknown_cost: float = Field(0.5, ge=0.0, lt=1.0)
-    max_unknown_fraction: float = Field(0.3, ge=0.0, le=1.0)
+    max_unknown_fraction: float = Field(1.0, ge=0.0, le=1.0)
     lethal_cost: float = Field(1.0, gt=0.0, le=1.0)
     yaw_bins: int = Field(16, ge=8, le=128, description="headings, a multiple of 8")
     step_length: float = Field(0.5, gt=0.0, allow_inf_nan=False)
@@ -189,7 +190,10 @@ def explain_enclosed(outcome: PlanOutcome, grid, layer: str, start, goal, config
                      goal_yaw: Optional[float] = None) -> PlanOutcome:
     """For a goal_enclosed ``outcome``: search again with unknown ground allowed (cost policy,
     any unknown share); when that finds a way, unseen ground closes it, not obstacles, and the
-    outcome's message and block_reason say so (``outcome`` is changed and returned)."""
+    outcome's message and block_reason say so (``outcome`` is changed and returned). Nothing to
+    try when ``config`` already allows any unknown share at a cost (the default): obstacles close it."""
+    if config.unknown != "lethal" and config.max_unknown_fraction >= 1.0:
+        return outcome
     relaxed = config.model_copy(update={"unknown": "cost", "max_unknown_fraction": 1.0})
     retry = lattice_planner(relaxed).plan(grid, layer, tuple(start), tuple(goal), goal_yaw=goal_yaw)
     if retry.status != "goal_enclosed":

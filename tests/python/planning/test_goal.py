@@ -13,8 +13,9 @@ from hybridtrav.planning.planner import PlannerConfig
 
 from hand_made_maps import paint_box
 
+# at most 30 % unknown cells per pose (the rule the blocked-goal test is about; the default is 1.0)
 ROBOT = PlannerConfig(footprint_length=1.5, footprint_width=1.0, min_turning_radius=1.0, in_place_rotation=True,
-                      cost_weight=0.0)
+                      cost_weight=0.0, max_unknown_fraction=0.3)
 
 
 def _map(fill=0.0):

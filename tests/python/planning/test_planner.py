@@ -15,9 +15,10 @@ from hybridtrav.planning.planner import PlannerConfig, plan_on_grid
 
 from hand_made_maps import paint_box
 
-# a long thin robot: passes a 0.9 m gap lengthwise only
+# a long thin robot: passes a 0.9 m gap lengthwise only; a pose may see at most 30 % unknown cells
+# (the rule several tests here are about; the default, 1.0, plans through unseen ground)
 THIN = PlannerConfig(footprint_length=1.55, footprint_width=0.55, min_turning_radius=1.0, in_place_rotation=True,
-                     cost_weight=0.0, heuristic_weight=1.0)
+                     cost_weight=0.0, heuristic_weight=1.0, max_unknown_fraction=0.3)
 
 
 def _map(length_x=12.0, length_y=8.0, center=(5.0, 0.0), fill=0.0):
@@ -218,3 +219,24 @@ def test_small_wheeled_plans_with_its_own_footprint():
     assert through.ok, through.message
     assert through.length == pytest.approx(8.0, abs=0.31)  # straight through (goal tolerance 0.3 m)
     assert plan_on_grid(grid, "cost", (1.0, 0.0, 0.0), (9.0, 0.0), warthog).status == "goal_enclosed"
+
+
+def test_by_default_unseen_ground_is_planned_through_at_its_cost():
+    """A 2 m strip of unseen ground across the whole map between start and goal. With the default (any
+    unknown share, each unknown cell at unknown_cost 0.5) the robot crosses it on the straight line,
+    paying for it; under the 30 % rule every pose on the strip is blocked, so the goal is cut off and
+    the outcome says that unseen ground, not obstacles, does it."""
+    grid = _map()
+    paint_box(grid, "cost", 3.0, 5.0, -4.0, 4.0, np.nan)
+    default = PlannerConfig(footprint_length=1.55, footprint_width=0.55, min_turning_radius=1.0,
+                            in_place_rotation=True, cost_weight=10.0, heuristic_weight=1.0, goal_tolerance=0.0)
+    assert default.max_unknown_fraction == 1.0
+    through = plan_on_grid(grid, "cost", (0.0, 0.0, 0.0), (8.0, 0.0), default)
+    assert through.ok and through.length == pytest.approx(8.0, abs=1e-6)
+    # 8 m, plus 10 x 0.5 per metre while unknown cells lie under the footprint (on the strip, and
+    # entering / leaving it over one footprint length)
+    assert 8.0 + 5.0 * 2.0 < through.cost < 8.0 + 5.0 * (2.0 + 1.55 + 0.5)
+    strict = plan_on_grid(grid, "cost", (0.0, 0.0, 0.0), (8.0, 0.0),
+                          default.model_copy(update={"max_unknown_fraction": 0.3}))
+    assert (strict.status, strict.block_reason) == ("goal_enclosed", "unknown_fraction")
+    assert "unseen ground" in strict.message

@@ -10,8 +10,9 @@ from hybridtrav import _core
 from hybridtrav.planning.planner import PlannerConfig, plan_on_grid
 from hybridtrav.planning.scan_gaps import fill_scan_gaps, scan_gap_cells
 
+# at most 30 % unknown cells per pose: the rule scan gaps would otherwise trip (the default, 1.0, has none)
 THIN = PlannerConfig(footprint_length=1.55, footprint_width=0.55, min_turning_radius=1.0, in_place_rotation=True,
-                     cost_weight=0.0, heuristic_weight=1.0, goal_tolerance=0.0)
+                     cost_weight=0.0, heuristic_weight=1.0, goal_tolerance=0.0, max_unknown_fraction=0.3)
 
 
 def test_gaps_up_to_two_cells_wide_are_filled_wider_ones_are_not():

@@ -30,7 +30,8 @@ planner:                  # the footprint lattice planner (docs/planning.md)
   cost_weight: 10.0       # step cost = distance * (1 + cost_weight * mean cost under the footprint)
   unknown: cost           # unknown cells: lethal, cost (unknown_cost) or ignore (left out of the mean)
   unknown_cost: 0.5
-  max_unknown_fraction: 0.3  # a pose seeing more unknown ground than this is blocked (as the footprint check)
+  max_unknown_fraction: 1.0  # a pose seeing more unknown ground than this is blocked; 1.0: unseen ground is
+                             # planned through at unknown_cost (docs/planning.md, "Unseen ground")
   lethal_cost: 1.0
   yaw_bins: 16            # headings of the lattice, a multiple of 8
   step_length: 0.5        # m, nominal length of a motion primitive
