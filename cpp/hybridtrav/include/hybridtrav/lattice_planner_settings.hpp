@@ -31,7 +31,9 @@ struct LatticePlannerSettings {
     double cost_weight = 10.0;  ///< >= 0
     UnknownPolicy unknown_policy = UnknownPolicy::fixed_cost;
     double unknown_cost = 0.5;          ///< fixed_cost policy, in [0, 1)
-    double max_unknown_fraction = 0.3;  ///< a pose with a larger unknown share is lethal, in [0, 1]
+    /// A pose with a larger unknown share is lethal, in [0, 1]. 1 (the default): unseen ground is
+    /// planned through at unknown_cost, as nav2's allow_unknown (docs/planning.md, "Unseen ground").
+    double max_unknown_fraction = 1.0;
     double lethal_cost = 1.0;           ///< a cell with cost >= this is lethal, in (0, 1]
 
     // The search.
