@@ -109,6 +109,7 @@ def plan_world(grid, pose: tuple[float, float, float], on_grid: dict, truth, con
     cells = np.asarray(path.cells)
     means, blocked = footprint_means(grid, true_cost, path.poses, settings)
     row["length_m"] = float(path.length)
+    row["goal_moved_m"] = float(path.goal_moved_m)  # > 0: the goal was blocked and moved (goal_moving.py)
     row["points_on_true_lethal"] = int(on_grid["lethal"][cells[:, 0], cells[:, 1]].sum())
     row["poses_blocked_on_truth"] = int(blocked.sum())
     planned = true_cost_of_poses(path.positions, means, settings.cost_weight)

@@ -55,6 +55,10 @@ class PlannerConfig(BaseModel):
     heuristic_weight: float = Field(1.5, ge=1.0, allow_inf_nan=False)
     max_expansions: int = Field(200_000, ge=1, description="search budget: expanded states")
     goal_tolerance: float = Field(0.3, ge=0.0, allow_inf_nan=False, description="m")
+    goal_relocation: Optional[float] = Field(
+        None, ge=0.0, allow_inf_nan=False,
+        description="m: a goal blocked at every pose within goal_tolerance is moved to a reachable pose within "
+                    "this distance (planning/goal_moving.py); None = the footprint's circumscribed radius, 0 = never")
     scan_gaps: bool = Field(True, description="plan unknown cells up to two cells wide between known ones (LIDAR "
                                               "ring gaps, planning/scan_gaps.py) as known cells of unknown_cost")
     cost_layer: str = Field("fused_cost", min_length=1, description="layer planned on (risk_cost in risk mode)")
@@ -120,6 +124,7 @@ class PlanOutcome:
     length: float = 0.0
     cost: float = 0.0
     expansions: int = 0
+    goal_moved_m: float = 0.0  # > 0: the goal was blocked and the path ends this far from it
 
     def __post_init__(self) -> None:
         if self.poses is None:
@@ -145,7 +150,8 @@ class PlanOutcome:
     def summary(self) -> str:
         """One line: the path's length and cost, or why there is none."""
         if self.ok:
-            return f"planned path: {self.length:.1f} m, cost {self.cost:.1f} ({len(self.poses)} poses)"
+            moved = f"; {self.message}" if self.goal_moved_m > 0 else ""
+            return f"planned path: {self.length:.1f} m, cost {self.cost:.1f} ({len(self.poses)} poses){moved}"
         return f"no path ({self.status.replace('_', ' ')}): {self.message}"
 
 
@@ -183,6 +189,10 @@ def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: t
                           length=float(result.length), cost=float(result.cost), expansions=int(result.expansions))
     if explain and outcome.status == "goal_enclosed":
         explain_enclosed(outcome, planned_on, planned_layer, start, goal, config, goal_yaw)
+    if outcome.status == "goal_blocked":
+        from hybridtrav.planning.goal_moving import move_blocked_goal
+
+        outcome = move_blocked_goal(outcome, planned_on, planned_layer, start, goal, config, goal_yaw, _cells_of)
     return outcome
 
 

@@ -11,14 +11,16 @@ from pydantic import ValidationError
 from hybridtrav import _core
 from hybridtrav.config.settings import load_pipeline_config
 from hybridtrav.geometry.robots import load_robot_preset
+from hybridtrav.planning.goal_moving import relocation_radius
 from hybridtrav.planning.planner import PlannerConfig, plan_on_grid
 
 from hand_made_maps import paint_box
 
 # a long thin robot: passes a 0.9 m gap lengthwise only; a pose may see at most 30 % unknown cells
-# (the rule several tests here are about; the default, 1.0, plans through unseen ground)
+# and a blocked goal is not moved (the rules several tests here are about; the defaults plan through
+# unseen ground and move a blocked goal, tested on their own below)
 THIN = PlannerConfig(footprint_length=1.55, footprint_width=0.55, min_turning_radius=1.0, in_place_rotation=True,
-                     cost_weight=0.0, heuristic_weight=1.0, max_unknown_fraction=0.3)
+                     cost_weight=0.0, heuristic_weight=1.0, max_unknown_fraction=0.3, goal_relocation=0.0)
 
 
 def _map(length_x=12.0, length_y=8.0, center=(5.0, 0.0), fill=0.0):
@@ -240,3 +242,22 @@ def test_by_default_unseen_ground_is_planned_through_at_its_cost():
                           default.model_copy(update={"max_unknown_fraction": 0.3}))
     assert (strict.status, strict.block_reason) == ("goal_enclosed", "unknown_fraction")
     assert "unseen ground" in strict.message
+
+
+def test_a_goal_blocked_at_every_heading_moves_to_a_reachable_pose_and_says_how_far():
+    """A 1.2 m boulder of lethal cells centred on the goal: every pose within 0.3 m of it is blocked.
+    The footprint's circumscribed radius (THIN: 0.5 * hypot(1.55, 0.55) = 0.822 m) does not reach past
+    the boulder's edge plus half the robot's width; a 2 m relocation does, and the path ends beside the
+    boulder, its distance to the goal reported; with relocation 0 the goal stays blocked."""
+    grid = _map()
+    paint_box(grid, "cost", 7.4, 8.6, -0.6, 0.6)
+    default = THIN.model_copy(update={"goal_relocation": None})
+    assert relocation_radius(default) == pytest.approx(0.5 * math.hypot(1.55, 0.55))
+    blocked = plan_on_grid(grid, "cost", (0.0, 0.0, 0.0), (8.0, 0.0), default)
+    assert (blocked.status, blocked.goal_moved_m) == ("goal_blocked", 0.0)  # 0.82 m is not enough
+    moved = plan_on_grid(grid, "cost", (0.0, 0.0, 0.0), (8.0, 0.0), THIN.model_copy(update={"goal_relocation": 2.0}))
+    assert moved.ok and 0.3 < moved.goal_moved_m <= 2.0
+    assert moved.goal_moved_m == pytest.approx(math.dist(moved.poses[-1, :2], (8.0, 0.0)))
+    assert "goal moved" in moved.message and "goal moved" in moved.summary()
+    # the end pose's footprint is clear of the boulder: the path never enters it
+    assert not (np.array(grid["cost"])[moved.cells[:, 0], moved.cells[:, 1]] >= 1.0).any()

@@ -41,6 +41,8 @@ planner:                  # the footprint lattice planner (docs/planning.md)
   heuristic_weight: 1.5   # weighted A*: <= 1.5x the optimum (2-4 % in practice), 10-2000x fewer expansions
   max_expansions: 200000  # search budget (expanded states)
   goal_tolerance: 0.3     # m: a pose this close to the goal reaches it
+  goal_relocation: null   # m: a goal blocked within goal_tolerance moves to a reachable pose this close;
+                          # null = the footprint's circumscribed radius (warthog 1.03 m), 0 = never
   cost_layer: fused_cost    # the layer planned on; risk_cost with fusion.mode risk
 outputs:
   nav2_mode: trinary      # nav2 map_server image mode: trinary or scale
