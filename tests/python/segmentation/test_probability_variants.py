@@ -25,7 +25,11 @@ def with_variant(name: str) -> TorchScriptSegmenter:
     """The demo segmenter as if tuning had chosen ``name`` (built as variants.py builds it)."""
     segmenter = TorchScriptSegmenter(demo_model_path(), optimize=False, warmup=0)
     loaded = torch.jit.load(str(segmenter.path), map_location="cpu").eval()
-    if name == "frozen":
+    if name == "nchw":
+        from hybridtrav.segmentation.variants import _nchw
+
+        segmenter._module = _nchw(loaded)
+    elif name == "frozen":
         segmenter._module = torch.jit.freeze(loaded)
     elif name == "frozen-ofi":
         segmenter._module = optimize_for_cpu(loaded, "fp32")[0]
@@ -49,6 +53,19 @@ def test_frozen_variants_give_the_plain_probabilities(variant):
     np.testing.assert_allclose(result.probabilities, plain.probabilities, atol=1e-4)
     assert (result.mask == plain.mask).mean() > 0.999
     assert (result.mask == segmenter.segment(IMAGE, (640, 400))).mean() > 0.999
+
+
+def test_channels_last_and_nchw_logits_give_the_same_probabilities():
+    """plain feeds the network channels-last (its logits are channels-last: the softmax runs over their
+    last axis, no copy), nchw feeds it contiguous input (softmax over dim 1, then a permute): both
+    branches of the head, the same distribution per pixel."""
+    plain = with_variant("plain").segment_probabilities(IMAGE, (640, 400))
+    nchw = with_variant("nchw").segment_probabilities(IMAGE, (640, 400))
+    assert plain.probabilities.shape == nchw.probabilities.shape == (200, 320, 19)
+    assert plain.probabilities.dtype == np.float32 and plain.probabilities.flags["C_CONTIGUOUS"]
+    np.testing.assert_allclose(plain.probabilities.sum(axis=2), 1.0, atol=1e-5)
+    np.testing.assert_allclose(nchw.probabilities, plain.probabilities, atol=1e-5)
+    assert (nchw.mask == plain.mask).mean() > 0.999
 
 
 class MaskOnlyWrapper(nn.Module):
