@@ -18,8 +18,6 @@ from __future__ import annotations
 import math
 from typing import Optional
 
-import numpy as np
-
 __all__ = ["relocation_radius", "move_blocked_goal"]
 
 
@@ -30,24 +28,21 @@ def relocation_radius(config) -> float:
     return 0.5 * math.hypot(config.footprint_length, config.footprint_width)
 
 
-def move_blocked_goal(outcome, grid, layer: str, start, goal, config, goal_yaw: Optional[float], cells_of):
-    """For a ``goal_blocked`` ``outcome``: the plan to the nearest reachable pose within the relocation
-    radius, as a success with ``goal_moved_m``; ``outcome`` unchanged when there is none (or the
-    radius is not beyond ``goal_tolerance``). ``cells_of(grid, poses)`` gives the path's cells."""
-    from hybridtrav.planning.planner import PlanOutcome, lattice_planner
+def move_blocked_goal(outcome, grid, layer: str, start, goal, config, goal_yaw: Optional[float]):
+    """For a ``goal_blocked`` ``outcome`` (what ``plan_on_grid`` calls it with): the plan to the nearest
+    reachable pose within the relocation radius, as a success with ``goal_moved_m``; ``outcome``
+    unchanged when there is none (or the radius is not beyond ``goal_tolerance``)."""
+    from hybridtrav.planning.planner import lattice_planner, outcome_of
 
     radius = relocation_radius(config)
-    if outcome.status != "goal_blocked" or radius <= config.goal_tolerance:
+    if radius <= config.goal_tolerance:
         return outcome
     wider = config.model_copy(update={"goal_tolerance": radius})
     result = lattice_planner(wider).plan(grid, layer, tuple(start), tuple(goal), goal_yaw=goal_yaw)
     if result.status != "success":
         return outcome
-    poses = np.asarray(result.poses, dtype=np.float64)
-    moved = float(math.dist(poses[-1, :2], goal))
+    moved = float(math.dist(result.poses[-1][:2], goal))
     message = (f"goal moved {moved:.2f} m: every pose within {config.goal_tolerance:g} m of it is blocked "
                f"({outcome.block_reason}); planned to the nearest reachable pose within {radius:.2f} m")
-    return PlanOutcome(status="success", message=message, block_reason="none", poses=poses,
-                       cells=cells_of(grid, poses), direction=np.asarray(result.direction),
-                       length=float(result.length), cost=float(result.cost),
-                       expansions=outcome.expansions + int(result.expansions), goal_moved_m=moved)
+    return outcome_of(result, grid, message=message, expansions=outcome.expansions + int(result.expansions),
+                      goal_moved_m=moved)

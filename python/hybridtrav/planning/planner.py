@@ -182,18 +182,25 @@ def plan_on_grid(grid, layer: str, start: tuple[float, float, float], goal_xy: t
             raise ValueError(f"{name} {values} is not finite")
     planner = lattice_planner(config)
     planned_on, planned_layer = _prepared(grid, layer, start, config, robot_at_start)
-    result = planner.plan(planned_on, planned_layer, start, goal, goal_yaw=goal_yaw)
-    poses = np.asarray(result.poses, dtype=np.float64)
-    outcome = PlanOutcome(status=result.status, message=result.message, block_reason=result.block_reason,
-                          poses=poses, cells=_cells_of(grid, poses), direction=np.asarray(result.direction),
-                          length=float(result.length), cost=float(result.cost), expansions=int(result.expansions))
+    outcome = outcome_of(planner.plan(planned_on, planned_layer, start, goal, goal_yaw=goal_yaw), grid)
     if explain and outcome.status == "goal_enclosed":
         explain_enclosed(outcome, planned_on, planned_layer, start, goal, config, goal_yaw)
     if outcome.status == "goal_blocked":
         from hybridtrav.planning.goal_moving import move_blocked_goal
 
-        outcome = move_blocked_goal(outcome, planned_on, planned_layer, start, goal, config, goal_yaw, _cells_of)
+        outcome = move_blocked_goal(outcome, planned_on, planned_layer, start, goal, config, goal_yaw)
     return outcome
+
+
+def outcome_of(result, grid, **fields) -> PlanOutcome:
+    """The ``PlanOutcome`` of a C++ planner result on ``grid`` (its poses and their cells); ``fields``
+    replace some of its values."""
+    poses = np.asarray(result.poses, dtype=np.float64)
+    values = dict(status=result.status, message=result.message, block_reason=result.block_reason, poses=poses,
+                  cells=_cells_of(grid, poses), direction=np.asarray(result.direction), length=float(result.length),
+                  cost=float(result.cost), expansions=int(result.expansions))
+    values.update(fields)
+    return PlanOutcome(**values)
 
 
 def explain_enclosed(outcome: PlanOutcome, grid, layer: str, start, goal, config: PlannerConfig,

@@ -31,7 +31,7 @@ from hybridtrav.segmentation.export import load_exported_weights
 from hybridtrav.segmentation.gscnn_loss import DualTaskLoss
 from hybridtrav.segmentation.metrics import confusion_matrix, iou_from_confusion
 from hybridtrav.segmentation.train_config import TrainConfig, build_model
-from hybridtrav.segmentation.train_precision import forward_context, resolve_precision, to_input_layout
+from hybridtrav.segmentation.train_precision import forward_context, to_input_layout
 from hybridtrav.segmentation.transforms import downscale_label
 
 __all__ = ["StageSpec", "run_stage", "validate"]
@@ -117,12 +117,12 @@ def run_stage(
     train_loader: DataLoader,
     val_loader: DataLoader,
     log: logging.Logger,
-    precision: str | None = None,
+    precision: str,
 ) -> Path:
     """Train one stage for ``cfg.epochs`` epochs; return the path of its best weights.
 
-    ``precision``: ``fp32`` or ``bf16`` as ``train_precision.resolve_precision`` gave it (None:
-    resolved here from ``cfg.precision``)."""
+    ``precision``: ``fp32`` or ``bf16``, ``cfg.precision`` as ``train_precision.resolve_precision``
+    resolved it for the device (``train`` does, once, before reading any data)."""
     stage_dir = cfg.out_dir / spec.name
     last_path, best_path = stage_dir / "last.pt", stage_dir / "best.pt"
     model = _prepare_model(cfg, ctx, spec, log)
@@ -135,7 +135,6 @@ def run_stage(
     )
     weights = class_weights.to(ctx.device, torch.float32)
     dual_loss = DualTaskLoss(weights).to(ctx.device) if cfg.model == "gscnn" else None
-    precision = precision or resolve_precision(cfg.precision, ctx.device)
     log.info("stage %s: training precision %s (asked: %s)", spec.name, precision, cfg.precision)
     start_epoch, best = 0, -math.inf
     if cfg.resume and last_path.is_file():
